@@ -1,0 +1,10 @@
+//! kitevtol-core: the engine of kitevtol, a simulator and analysis toolkit for the vertical
+//! take-off and landing of flexible-wing kite power systems (Rapp and Schmehl, JGCD 2018).
+//! Pure Rust on nalgebra; the Python bindings live in the `kitevtol-py` crate.
+
+pub mod aero;
+pub mod config;
+pub mod error;
+
+pub use config::SystemConfig;
+pub use error::{Error, Result};

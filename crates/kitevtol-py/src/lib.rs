@@ -1,0 +1,18 @@
+//! kitevtol._core: the thin PyO3 layer over kitevtol-core. It converts inputs into Rust
+//! values, releases the GIL for the work, and maps errors to `kitevtol.errors`; no physics.
+
+mod config;
+mod errors;
+
+#[pyo3::pymodule]
+mod _core {
+    use pyo3::prelude::*;
+
+    #[pymodule_export]
+    use crate::config::{config_from_toml, config_to_toml, default_config_json, polar_eval, validate_config_json};
+
+    #[pymodule_init]
+    fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {
+        m.add("__version__", env!("CARGO_PKG_VERSION"))
+    }
+}

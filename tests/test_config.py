@@ -1,0 +1,111 @@
+"""Configuration: defaults, TOML round trip, validation errors that name the field."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+
+import numpy as np
+import pytest
+
+import kitevtol
+from kitevtol import _core
+from kitevtol.config import _Section
+
+
+def _field_tree(section: type) -> dict:
+    hints = __import__("typing").get_type_hints(section)
+    out = {}
+    for f in dataclasses.fields(section):
+        sub = hints[f.name]
+        out[f.name] = _field_tree(sub) if isinstance(sub, type) and issubclass(sub, _Section) else None
+    return out
+
+
+def _key_tree(data: dict) -> dict:
+    return {k: _key_tree(v) if isinstance(v, dict) else None for k, v in data.items()}
+
+
+def test_python_dataclasses_match_the_engine_schema() -> None:
+    # The engine owns the schema; the dataclasses must list exactly its fields.
+    assert _field_tree(kitevtol.SystemConfig) == _key_tree(json.loads(_core.default_config_json()))
+
+
+def test_default_holds_the_paper_system() -> None:
+    cfg = kitevtol.SystemConfig.default()
+    assert cfg.kite.area == 10.18
+    assert math.isclose(cfg.kite.total_mass, 14.61, abs_tol=1e-12)
+    assert cfg.environment.air_density == 1.225
+    assert cfg.environment.gravity == 9.81
+    assert cfg.wind.roughness_length == pytest.approx(0.15 * 0.3048, abs=1e-12)
+    assert cfg.drone.energy_density_wh_per_kg == 130.0
+
+
+def test_toml_round_trip(tmp_path) -> None:
+    cfg = kitevtol.SystemConfig.default()
+    cfg.kite.area = 12.5
+    cfg.tether.segments = 10
+    path = tmp_path / "system.toml"
+    cfg.to_toml(path)
+    back = kitevtol.SystemConfig.from_toml(path)
+    assert back == cfg
+
+
+def test_partial_toml_takes_defaults(tmp_path) -> None:
+    path = tmp_path / "partial.toml"
+    path.write_text("[wind]\nw20 = 5.0\n")
+    cfg = kitevtol.SystemConfig.from_toml(path)
+    assert cfg.wind.w20 == 5.0
+    assert cfg.kite == kitevtol.SystemConfig.default().kite
+
+
+@pytest.mark.parametrize(
+    ("change", "field"),
+    [
+        (lambda c: setattr(c.kite, "area", -1.0), "kite.area"),
+        (lambda c: setattr(c.kite, "mass", float("nan")), "kite.mass"),
+        (lambda c: setattr(c.wind, "w20", float("inf")), "wind.w20"),
+        (lambda c: setattr(c.tether, "segments", 0), "tether.segments"),
+        (lambda c: setattr(c.kite.polar, "cl_values", [0.1, 0.2]), "kite.polar.cl_values"),
+        (lambda c: setattr(c.kite.polar, "alpha_cd_deg", sorted(c.kite.polar.alpha_cd_deg, reverse=True)), "kite.polar.alpha_cd_deg[1]"),
+        (lambda c: setattr(c.wind, "near_ground", "sideways"), "wind.near_ground"),
+    ],
+)
+def test_bad_fields_raise_config_error_naming_them(change, field) -> None:
+    cfg = kitevtol.SystemConfig.default()
+    change(cfg)
+    with pytest.raises(kitevtol.ConfigError) as info:
+        cfg.validate()
+    assert info.value.field == field
+    assert isinstance(info.value, ValueError)
+    assert field in str(info.value)
+
+
+def test_unknown_attribute_and_replace() -> None:
+    cfg = kitevtol.SystemConfig.default()
+    with pytest.raises(AttributeError):
+        cfg.kite.araea = 3.0  # typo: slots reject it
+    new = cfg.replace(kite={"area": 11.0}, wind={"w20": 6.0})
+    assert new.kite.area == 11.0 and new.wind.w20 == 6.0
+    assert cfg.kite.area == 10.18, "replace returns a copy"
+    with pytest.raises(kitevtol.ConfigError):
+        cfg.replace(kites={"area": 1.0})
+
+
+def test_polar_spline_check_values() -> None:
+    # reference/kps4.md §2: values of the not-a-knot spline through the HYDRA tables.
+    polar = kitevtol.SystemConfig.default().kite.polar
+    alpha = np.radians([0.0, 4.0, 10.0, 20.0, 30.0])
+    np.testing.assert_allclose(polar.cl(alpha), [0.2, 0.31292, 0.5741, 1.0, 1.11352], atol=5e-5)
+    np.testing.assert_allclose(polar.cd(np.radians([0.0, 4.0, 10.0])), [0.1, 0.10409, 0.12534], atol=5e-5)
+    polar.drag_factor = 0.93
+    assert polar.cd(0.0) == pytest.approx(0.093, abs=1e-12)
+
+
+def test_polar_matches_scipy_not_a_knot_spline() -> None:
+    interpolate = pytest.importorskip("scipy.interpolate")
+    polar = kitevtol.SystemConfig.default().kite.polar
+    alpha = np.radians(np.linspace(-179.0, 179.0, 301))
+    ref = interpolate.CubicSpline(np.radians(polar.alpha_cl_deg), polar.cl_values, bc_type="not-a-knot")
+    np.testing.assert_allclose(polar.cl(alpha), ref(alpha), atol=1e-12)

@@ -4,7 +4,7 @@
 //! Missing fields take their defaults, unknown fields are errors. Angles in files carry a
 //! `_deg` suffix; everything else is SI.
 
-use crate::error::{check_positive, check_range, Error, Result};
+use crate::error::{Error, Result, check_positive, check_range};
 use serde::{Deserialize, Serialize};
 
 /// One foot [m].
@@ -221,9 +221,15 @@ impl Default for KiteConfig {
 impl Default for PolarConfig {
     fn default() -> Self {
         Self {
-            alpha_cl_deg: vec![-180., -160., -90., -20., -10., -5., 0., 20., 40., 90., 160., 180.],
-            cl_values: vec![0.0, 0.5, 0.0, 0.08, 0.125, 0.15, 0.2, 1.0, 1.0, 0.0, -0.5, 0.0],
-            alpha_cd_deg: vec![-180., -170., -140., -90., -20., 0., 20., 90., 140., 170., 180.],
+            alpha_cl_deg: vec![
+                -180., -160., -90., -20., -10., -5., 0., 20., 40., 90., 160., 180.,
+            ],
+            cl_values: vec![
+                0.0, 0.5, 0.0, 0.08, 0.125, 0.15, 0.2, 1.0, 1.0, 0.0, -0.5, 0.0,
+            ],
+            alpha_cd_deg: vec![
+                -180., -170., -140., -90., -20., 0., 20., 90., 140., 170., 180.,
+            ],
             cd_values: vec![0.5, 0.5, 0.5, 1.0, 0.2, 0.1, 0.2, 1.0, 0.5, 0.5, 0.5],
             drag_factor: 1.0,
         }
@@ -232,7 +238,14 @@ impl Default for PolarConfig {
 
 impl Default for TetherConfig {
     fn default() -> Self {
-        Self { diameter: 0.004, density: 724.0, stiffness: 614_600.0, damping: 473.0, drag_coefficient: 0.958, segments: 6 }
+        Self {
+            diameter: 0.004,
+            density: 724.0,
+            stiffness: 614_600.0,
+            damping: 473.0,
+            drag_coefficient: 0.958,
+            segments: 6,
+        }
     }
 }
 
@@ -267,13 +280,21 @@ impl Default for DroneConfig {
 
 impl Default for WindConfig {
     fn default() -> Self {
-        Self { w20: 8.0, direction_deg: 0.0, roughness_length: 0.04572, near_ground: NearGround::Hold }
+        Self {
+            w20: 8.0,
+            direction_deg: 0.0,
+            roughness_length: 0.04572,
+            near_ground: NearGround::Hold,
+        }
     }
 }
 
 impl Default for EnvironmentConfig {
     fn default() -> Self {
-        Self { air_density: 1.225, gravity: 9.81 }
+        Self {
+            air_density: 1.225,
+            gravity: 9.81,
+        }
     }
 }
 
@@ -310,7 +331,12 @@ impl KiteConfig {
         check_range("kite.rel_top_mass", self.rel_top_mass, 0.0, 1.0)?;
         check_range("kite.side_fraction", self.side_fraction, 0.0, 0.5)?;
         check_range("kite.alpha_zero_deg", self.alpha_zero_deg, -45.0, 45.0)?;
-        check_range("kite.alpha_zero_tip_deg", self.alpha_zero_tip_deg, -45.0, 45.0)?;
+        check_range(
+            "kite.alpha_zero_tip_deg",
+            self.alpha_zero_tip_deg,
+            -45.0,
+            45.0,
+        )?;
         check_range("kite.max_steering_deg", self.max_steering_deg, 0.0, 45.0)?;
         self.polar.validate("kite.polar")
     }
@@ -319,13 +345,24 @@ impl KiteConfig {
 impl PolarConfig {
     /// Checks the tables (finite, ≥ 4 points, increasing, matching lengths) and the drag factor.
     pub fn validate(&self, path: &str) -> Result<()> {
-        for (name, x, y) in [("cl", &self.alpha_cl_deg, &self.cl_values), ("cd", &self.alpha_cd_deg, &self.cd_values)] {
+        for (name, x, y) in [
+            ("cl", &self.alpha_cl_deg, &self.cl_values),
+            ("cd", &self.alpha_cd_deg, &self.cd_values),
+        ] {
             let field = format!("{path}.{name}_values");
             if x.len() != y.len() {
-                return Err(Error::config(field, format!("{} angles, {} values", x.len(), y.len()), "tables of equal length"));
+                return Err(Error::config(
+                    field,
+                    format!("{} angles, {} values", x.len(), y.len()),
+                    "tables of equal length",
+                ));
             }
             if x.len() < 4 {
-                return Err(Error::config(field, format!("{} points", x.len()), "at least 4 points"));
+                return Err(Error::config(
+                    field,
+                    format!("{} points", x.len()),
+                    "at least 4 points",
+                ));
             }
             for (i, &a) in x.iter().enumerate() {
                 check_range(&format!("{path}.alpha_{name}_deg[{i}]"), a, -360.0, 360.0)?;
@@ -358,7 +395,11 @@ impl TetherConfig {
         check_range("tether.damping", self.damping, 0.0, 1e8)?;
         check_range("tether.drag_coefficient", self.drag_coefficient, 0.0, 5.0)?;
         if !(1..=64).contains(&self.segments) {
-            return Err(Error::config("tether.segments", self.segments, "an integer in [1, 64]"));
+            return Err(Error::config(
+                "tether.segments",
+                self.segments,
+                "an integer in [1, 64]",
+            ));
         }
         Ok(())
     }
@@ -378,10 +419,19 @@ impl WinchConfig {
 
 impl DroneConfig {
     fn validate(&self) -> Result<()> {
-        check_positive("drone.energy_density_wh_per_kg", self.energy_density_wh_per_kg, 10_000.0)?;
+        check_positive(
+            "drone.energy_density_wh_per_kg",
+            self.energy_density_wh_per_kg,
+            10_000.0,
+        )?;
         check_range("drone.tether_mass", self.tether_mass, 0.0, 1000.0)?;
         check_positive("drone.rotor_area", self.rotor_area, 1000.0)?;
-        check_range("drone.motor_mass_per_kw", self.motor_mass_per_kw, 0.0, 100.0)?;
+        check_range(
+            "drone.motor_mass_per_kw",
+            self.motor_mass_per_kw,
+            0.0,
+            100.0,
+        )?;
         check_range("drone.frame_mass", self.frame_mass, 0.0, 1000.0)?;
         check_range("drone.thrust_to_weight", self.thrust_to_weight, 1.0, 10.0)?;
         check_positive("drone.efficiency", self.efficiency, 1.0)?;
@@ -408,12 +458,21 @@ impl LaunchConfig {
     fn validate(&self) -> Result<()> {
         check_range("launch.w20_mast_min", self.w20_mast_min, 0.0, 60.0)?;
         check_positive("launch.v_required", self.v_required, 60.0)?;
-        check_positive("launch.release_altitude_min", self.release_altitude_min, 300.0)?;
+        check_positive(
+            "launch.release_altitude_min",
+            self.release_altitude_min,
+            300.0,
+        )?;
         check_positive("launch.max_launch_time", self.max_launch_time, 1e5)?;
         check_positive("launch.launch_speed", self.launch_speed, 20.0)?;
         check_positive("launch.path_angle_deg", self.path_angle_deg, 89.0)?;
         check_range("launch.alpha_min_deg", self.alpha_min_deg, -30.0, 60.0)?;
-        check_range("launch.alpha_max_deg", self.alpha_max_deg, self.alpha_min_deg, 60.0)
+        check_range(
+            "launch.alpha_max_deg",
+            self.alpha_max_deg,
+            self.alpha_min_deg,
+            60.0,
+        )
     }
 }
 
@@ -431,7 +490,8 @@ impl SystemConfig {
 
     /// Parses and validates a configuration from TOML text; missing fields take defaults.
     pub fn from_toml_str(text: &str) -> Result<Self> {
-        let de = toml::Deserializer::parse(text).map_err(|e| Error::config("toml", e.message(), "valid TOML"))?;
+        let de = toml::Deserializer::parse(text)
+            .map_err(|e| Error::config("toml", e.message(), "valid TOML"))?;
         let cfg: Self = serde_path_to_error::deserialize(de).map_err(path_error)?;
         cfg.validate()?;
         Ok(cfg)
@@ -459,7 +519,15 @@ impl SystemConfig {
 
 fn path_error<E: std::fmt::Display>(e: serde_path_to_error::Error<E>) -> Error {
     let field = e.path().to_string();
-    Error::config(if field == "." { "config".to_owned() } else { field }, e.inner(), "of the documented type")
+    Error::config(
+        if field == "." {
+            "config".to_owned()
+        } else {
+            field
+        },
+        e.inner(),
+        "of the documented type",
+    )
 }
 
 #[cfg(test)]
@@ -473,7 +541,10 @@ mod tests {
         let text = cfg.to_toml_string().unwrap();
         let back = SystemConfig::from_toml_str(&text);
         assert_eq!(back, Ok(cfg.clone()), "{text}");
-        assert_eq!(SystemConfig::from_json_str(&cfg.to_json_string()).unwrap(), cfg);
+        assert_eq!(
+            SystemConfig::from_json_str(&cfg.to_json_string()).unwrap(),
+            cfg
+        );
         assert!((cfg.kite.total_mass() - 14.61).abs() < 1e-12);
         assert!((cfg.tether.mass_per_length() - 0.009098).abs() < 1e-6);
     }
@@ -484,12 +555,21 @@ mod tests {
         assert_eq!(cfg.kite.area, 12.0);
         assert_eq!(cfg.kite.mass, 6.21);
         let e = SystemConfig::from_toml_str("[kite]\narea = -1.0\n").unwrap_err();
-        assert!(matches!(e, Error::Config { ref field, .. } if field == "kite.area"), "{e}");
+        assert!(
+            matches!(e, Error::Config { ref field, .. } if field == "kite.area"),
+            "{e}"
+        );
         let e = SystemConfig::from_toml_str("[kite]\nareas = 1.0\n").unwrap_err();
         assert!(e.to_string().contains("areas"), "{e}");
         let e = SystemConfig::from_json_str(r#"{"tether": {"segments": "six"}}"#).unwrap_err();
-        assert!(matches!(e, Error::Config { ref field, .. } if field == "tether.segments"), "{e}");
-        let e = SystemConfig::from_json_str(r#"{"kite": {"polar": {"alpha_cl_deg": [0, 2, 1, 3], "cl_values": [0, 0, 0, 0]}}}"#).unwrap_err();
+        assert!(
+            matches!(e, Error::Config { ref field, .. } if field == "tether.segments"),
+            "{e}"
+        );
+        let e = SystemConfig::from_json_str(
+            r#"{"kite": {"polar": {"alpha_cl_deg": [0, 2, 1, 3], "cl_values": [0, 0, 0, 0]}}}"#,
+        )
+        .unwrap_err();
         assert!(e.to_string().contains("alpha_cl_deg"), "{e}");
     }
 }

@@ -35,8 +35,16 @@ pub type Result<T> = std::result::Result<T, Error>;
 
 impl Error {
     /// A configuration error for `field` holding `value`, which must be `allowed`.
-    pub fn config(field: impl Into<String>, value: impl ToString, allowed: impl Into<String>) -> Self {
-        Error::Config { field: field.into(), value: value.to_string(), allowed: allowed.into() }
+    pub fn config(
+        field: impl Into<String>,
+        value: impl ToString,
+        allowed: impl Into<String>,
+    ) -> Self {
+        Error::Config {
+            field: field.into(),
+            value: value.to_string(),
+            allowed: allowed.into(),
+        }
     }
 }
 
@@ -59,7 +67,11 @@ pub fn check_positive(field: &str, value: f64, max: f64) -> Result<()> {
 }
 
 fn describe_range(min: f64, max: f64, open_min: bool) -> String {
-    let lower = if open_min { format!("> {min}") } else { format!(">= {min}") };
+    let lower = if open_min {
+        format!("> {min}")
+    } else {
+        format!(">= {min}")
+    };
     if max.is_infinite() {
         format!("finite and {lower}")
     } else if open_min {
@@ -76,9 +88,15 @@ mod tests {
     #[test]
     fn range_messages_name_field_value_and_range() {
         let e = check_range("kite.area", f64::NAN, 0.0, 100.0).unwrap_err();
-        assert_eq!(e.to_string(), "invalid kite.area = NaN: must be in [0, 100]");
+        assert_eq!(
+            e.to_string(),
+            "invalid kite.area = NaN: must be in [0, 100]"
+        );
         let e = check_positive("kite.mass", -1.0, f64::INFINITY).unwrap_err();
-        assert_eq!(e.to_string(), "invalid kite.mass = -1: must be finite and > 0");
+        assert_eq!(
+            e.to_string(),
+            "invalid kite.mass = -1: must be finite and > 0"
+        );
         assert!(check_positive("x", 1.0, 2.0).is_ok());
         assert!(check_range("x", f64::INFINITY, 0.0, f64::INFINITY).is_err());
     }

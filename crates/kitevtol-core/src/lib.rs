@@ -3,8 +3,10 @@
 //! Pure Rust on nalgebra; the Python bindings live in the `kitevtol-py` crate.
 
 pub mod aero;
+pub mod analysis;
 pub mod config;
 pub mod error;
+pub mod wind;
 
 pub use config::SystemConfig;
 pub use error::{Error, Result};

@@ -1,9 +1,9 @@
 //! Configuration across the boundary: JSON text in and out, validated by the engine.
 
 use crate::errors::{detached, to_py};
+use kitevtol_core::SystemConfig;
 use kitevtol_core::aero::Polar;
 use kitevtol_core::config::PolarConfig;
-use kitevtol_core::SystemConfig;
 use numpy::{IntoPyArray, PyArrayDyn, PyReadonlyArrayDyn};
 use pyo3::prelude::*;
 
@@ -27,7 +27,9 @@ pub fn validate_config_json(config_json: &str) -> PyResult<String> {
 /// Parses and validates TOML text; returns the complete configuration as JSON text.
 #[pyfunction]
 pub fn config_from_toml(text: &str) -> PyResult<String> {
-    Ok(SystemConfig::from_toml_str(text).map_err(to_py)?.to_json_string())
+    Ok(SystemConfig::from_toml_str(text)
+        .map_err(to_py)?
+        .to_json_string())
 }
 
 /// Validates a configuration (JSON text) and writes it as TOML text.
@@ -45,12 +47,23 @@ pub fn polar_eval<'py>(
     kind: &str,
     alpha: PyReadonlyArrayDyn<'py, f64>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let config: PolarConfig = serde_json::from_str(polar_json)
-        .map_err(|e| to_py(kitevtol_core::Error::config("kite.polar", e, "a polar table")))?;
+    let config: PolarConfig = serde_json::from_str(polar_json).map_err(|e| {
+        to_py(kitevtol_core::Error::config(
+            "kite.polar",
+            e,
+            "a polar table",
+        ))
+    })?;
     let use_lift = match kind {
         "cl" => true,
         "cd" => false,
-        other => return Err(to_py(kitevtol_core::Error::config("kind", other, "\"cl\" or \"cd\""))),
+        other => {
+            return Err(to_py(kitevtol_core::Error::config(
+                "kind",
+                other,
+                "\"cl\" or \"cd\"",
+            )));
+        }
     };
     let alpha = alpha.as_array().to_owned();
     let values = detached(py, move || {

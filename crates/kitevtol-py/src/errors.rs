@@ -16,11 +16,22 @@ fn build(py: Python<'_>, err: &Error) -> PyResult<PyErr> {
     let module = py.import("kitevtol.errors")?;
     let message = err.to_string();
     let instance = match err {
-        Error::Config { field, value, allowed } => {
-            module.getattr("ConfigError")?.call1((message, field.as_str(), value.as_str(), allowed.as_str()))?
-        }
+        Error::Config {
+            field,
+            value,
+            allowed,
+        } => module.getattr("ConfigError")?.call1((
+            message,
+            field.as_str(),
+            value.as_str(),
+            allowed.as_str(),
+        ))?,
         Error::NoSolution(_) => module.getattr("NoSolutionError")?.call1((message,))?,
-        Error::Simulation { t, reason } => module.getattr("SimulationError")?.call1((message, *t, reason.as_str()))?,
+        Error::Simulation { t, reason } => {
+            module
+                .getattr("SimulationError")?
+                .call1((message, *t, reason.as_str()))?
+        }
         Error::Io(_) => module.getattr("KitevtolError")?.call1((message,))?,
     };
     Ok(PyErr::from_value(instance))
@@ -28,6 +39,9 @@ fn build(py: Python<'_>, err: &Error) -> PyResult<PyErr> {
 
 /// Runs `work` without the GIL (inputs must already be Rust values) and converts its error.
 /// Long loops inside `work` check for Ctrl-C through their own cancellation hooks.
-pub fn detached<T: Send>(py: Python<'_>, work: impl Send + FnOnce() -> kitevtol_core::Result<T>) -> PyResult<T> {
+pub fn detached<T: Send>(
+    py: Python<'_>,
+    work: impl Send + FnOnce() -> kitevtol_core::Result<T>,
+) -> PyResult<T> {
     py.detach(work).map_err(to_py)
 }

@@ -9,7 +9,9 @@ mod _core {
     use pyo3::prelude::*;
 
     #[pymodule_export]
-    use crate::config::{config_from_toml, config_to_toml, default_config_json, polar_eval, validate_config_json};
+    use crate::config::{
+        config_from_toml, config_to_toml, default_config_json, polar_eval, validate_config_json,
+    };
 
     #[pymodule_init]
     fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {

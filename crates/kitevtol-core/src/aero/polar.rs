@@ -19,8 +19,16 @@ impl Polar {
         config.validate("kite.polar")?;
         let rad = |v: &[f64]| v.iter().map(|a| a.to_radians()).collect::<Vec<_>>();
         Ok(Self {
-            cl: CubicSpline::not_a_knot("kite.polar.cl_values", &rad(&config.alpha_cl_deg), &config.cl_values)?,
-            cd: CubicSpline::not_a_knot("kite.polar.cd_values", &rad(&config.alpha_cd_deg), &config.cd_values)?,
+            cl: CubicSpline::not_a_knot(
+                "kite.polar.cl_values",
+                &rad(&config.alpha_cl_deg),
+                &config.cl_values,
+            )?,
+            cd: CubicSpline::not_a_knot(
+                "kite.polar.cd_values",
+                &rad(&config.alpha_cd_deg),
+                &config.cd_values,
+            )?,
             drag_factor: config.drag_factor,
         })
     }
@@ -50,7 +58,13 @@ mod tests {
         cfg.drag_factor = 1.0;
         let p = Polar::new(&cfg).unwrap();
         let d = f64::to_radians;
-        for (a, cl) in [(0.0, 0.2), (4.0, 0.31292), (10.0, 0.5741), (20.0, 1.0), (30.0, 1.11352)] {
+        for (a, cl) in [
+            (0.0, 0.2),
+            (4.0, 0.31292),
+            (10.0, 0.5741),
+            (20.0, 1.0),
+            (30.0, 1.11352),
+        ] {
             assert!((p.cl(d(a)) - cl).abs() < 5e-5, "C_L({a}) = {}", p.cl(d(a)));
         }
         for (a, cd) in [(0.0, 0.1), (4.0, 0.10409), (10.0, 0.12534)] {

@@ -38,17 +38,19 @@ impl CubicSpline {
         a[(n - 1, n - 3)] = h[n - 2];
         a[(n - 1, n - 2)] = -(h[n - 3] + h[n - 2]);
         a[(n - 1, n - 1)] = h[n - 3];
-        let m = a
-            .lu()
-            .solve(&rhs)
-            .ok_or_else(|| Error::config(field, "table", "a table whose spline system is regular"))?;
+        let m = a.lu().solve(&rhs).ok_or_else(|| {
+            Error::config(field, "table", "a table whose spline system is regular")
+        })?;
         let coeffs = (0..n - 1)
             .map(|i| {
                 let b = slope[i] - h[i] * (2.0 * m[i] + m[i + 1]) / 6.0;
                 [y[i], b, 0.5 * m[i], (m[i + 1] - m[i]) / (6.0 * h[i])]
             })
             .collect();
-        Ok(Self { knots: x.to_vec(), coeffs })
+        Ok(Self {
+            knots: x.to_vec(),
+            coeffs,
+        })
     }
 
     /// Value of the spline at `x`.
@@ -87,13 +89,21 @@ fn validate_table(field: &str, x: &[f64], y: &[f64]) -> Result<()> {
         ));
     }
     if x.len() < 4 {
-        return Err(Error::config(field, format!("{} points", x.len()), "at least 4 points"));
+        return Err(Error::config(
+            field,
+            format!("{} points", x.len()),
+            "at least 4 points",
+        ));
     }
     if let Some(v) = x.iter().chain(y).find(|v| !v.is_finite()) {
         return Err(Error::config(field, v, "finite numbers"));
     }
     if let Some(w) = x.windows(2).find(|w| w[1] <= w[0]) {
-        return Err(Error::config(field, format!("[.., {}, {}, ..]", w[0], w[1]), "strictly increasing angles"));
+        return Err(Error::config(
+            field,
+            format!("[.., {}, {}, ..]", w[0], w[1]),
+            "strictly increasing angles",
+        ));
     }
     Ok(())
 }
@@ -120,7 +130,10 @@ mod tests {
     fn rejects_bad_tables() {
         assert!(CubicSpline::not_a_knot("t", &[0.0, 1.0, 2.0], &[0.0; 3]).is_err());
         assert!(CubicSpline::not_a_knot("t", &[0.0, 2.0, 1.0, 3.0], &[0.0; 4]).is_err());
-        assert!(CubicSpline::not_a_knot("t", &[0.0, 1.0, 2.0, 3.0], &[0.0, f64::NAN, 0.0, 0.0]).is_err());
+        assert!(
+            CubicSpline::not_a_knot("t", &[0.0, 1.0, 2.0, 3.0], &[0.0, f64::NAN, 0.0, 0.0])
+                .is_err()
+        );
         assert!(CubicSpline::not_a_knot("t", &[0.0, 1.0, 2.0, 3.0], &[0.0; 5]).is_err());
     }
 }

@@ -1,0 +1,23 @@
+//! The wind that every body (kite particles, tether, KCU, drone) flies in.
+
+use nalgebra::Vector3;
+
+/// Wind velocity in the W frame (x_W downwind, z_W up) [m/s] at a position [m] and time [s].
+///
+/// Implementations are pure: the same position and time always give the same velocity, so
+/// a right-hand side that queries the wind stays a pure function of its arguments.
+pub trait Wind: Send + Sync {
+    /// Wind velocity at `position` (W frame) and time `t`.
+    fn velocity(&self, position: &Vector3<f64>, t: f64) -> Vector3<f64>;
+}
+
+/// The same wind everywhere and always (tests, analytic checks).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UniformWind(pub Vector3<f64>);
+
+impl Wind for UniformWind {
+    #[inline]
+    fn velocity(&self, _position: &Vector3<f64>, _t: f64) -> Vector3<f64> {
+        self.0
+    }
+}

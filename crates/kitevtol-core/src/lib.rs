@@ -6,6 +6,7 @@ pub mod aero;
 pub mod analysis;
 pub mod config;
 pub mod error;
+pub mod integrate;
 pub mod wind;
 
 pub use config::SystemConfig;

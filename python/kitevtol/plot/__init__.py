@@ -1,0 +1,7 @@
+"""Figures of the paper, drawn with matplotlib (imported lazily, inside each function).
+
+Every function takes an optional ``ax`` (or creates a figure) and returns the matplotlib
+Figure, so scripts and the ``kitevtol`` command can save it.
+"""
+
+from __future__ import annotations

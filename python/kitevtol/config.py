@@ -155,12 +155,29 @@ class DroneConfig(_Section):
 
 @dataclasses.dataclass(slots=True)
 class WindConfig(_Section):
-    """Mean wind W20 [m/s] at 20 ft, direction [deg], roughness z0 [m], shear below 3 ft."""
+    """The wind (see ``kitevtol.wind``): mean profile and Dryden turbulence.
+
+    W20 [m/s] at 20 ft, direction [deg], roughness z0 [m], shear below 3 ft (``"hold"`` or
+    ``"taper"``), profile (``"shear"`` or ``"uniform"``), turbulence on/off, intensity scale,
+    seed, height levels (count, lowest and highest [m]), resolution (scale lengths L_w per
+    stored sample), speed floor of the Dryden "airspeed" [m/s], up/downwind extent [m].
+    """
 
     w20: float
     direction_deg: float
     roughness_length: float
     near_ground: str
+    profile: str
+    turbulence: bool
+    intensity_scale: float
+    seed: int
+    levels: int
+    level_min: float
+    level_max: float
+    resolution: float
+    speed_floor: float
+    upwind_extent: float
+    downwind_extent: float
 
 
 @dataclasses.dataclass(slots=True)

@@ -1,4 +1,16 @@
-//! The wind that every body (kite particles, tether, KCU, drone) flies in.
+//! The wind that every body (kite particles, tether, KCU, drone) flies in: the MIL-F-8785C
+//! shear (eq. 24), Dryden turbulence, and the [`WindField`] that combines them (SPEC §4).
+
+pub mod dryden;
+pub mod field;
+#[cfg(test)]
+mod field_tests;
+pub mod series;
+pub mod shear;
+
+pub use field::WindField;
+pub use series::{DrydenTurbulence, TurbulenceSeries, turbulence_series};
+pub use shear::{Shear, min_w20, release_altitude};
 
 use nalgebra::Vector3;
 

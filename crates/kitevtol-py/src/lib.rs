@@ -3,6 +3,7 @@
 
 mod config;
 mod errors;
+mod wind;
 
 #[pyo3::pymodule]
 mod _core {
@@ -11,6 +12,11 @@ mod _core {
     #[pymodule_export]
     use crate::config::{
         config_from_toml, config_to_toml, default_config_json, polar_eval, validate_config_json,
+    };
+
+    #[pymodule_export]
+    use crate::wind::{
+        PyWindField, wind_min_w20, wind_release_altitude, wind_shear_speed, wind_turbulence_series,
     };
 
     #[pymodule_init]

@@ -84,3 +84,23 @@ def test_windfield_queries_are_consistent_and_vectorised() -> None:
     with pytest.raises(kitevtol.ConfigError) as err:
         WindField(cfg.replace(wind={"levels": 1}), duration=10.0)
     assert err.value.field == "wind.levels"
+
+
+def test_wind_figures_hold_the_model_data() -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from kitevtol import plot
+
+    fig = plot.shear_profiles()
+    lines = fig.axes[0].get_lines()[:4]
+    for line, w20 in zip(lines, (3.0, 5.0, 7.0, 9.0), strict=True):
+        x, h = line.get_data()
+        # The curves are eq. 24: W20 at 20 ft (interpolated on the 0.5 m grid, ±1 %).
+        assert np.interp(20 * FOOT, h, x) == pytest.approx(w20, rel=1e-2)
+    fig = plot.release_altitude_map()
+    w, h = fig.axes[0].get_lines()[0].get_data()
+    assert np.interp(4.76, w, h) == pytest.approx(171.2, abs=1.5)  # h_r,max = 180 sin 72°
+    fig = plot.turbulence(duration=500.0)
+    # Time series panel: three gust components over the first 60 s.
+    assert len(fig.axes[0].get_lines()) == 3 and fig.axes[0].get_lines()[0].get_xdata()[-1] <= 60.0

@@ -5,3 +5,5 @@ Figure, so scripts and the ``kitevtol`` command can save it.
 """
 
 from __future__ import annotations
+
+from .wind import release_altitude_map, shear_profiles, turbulence

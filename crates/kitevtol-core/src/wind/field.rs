@@ -43,7 +43,7 @@
 
 use super::Wind;
 use super::dryden::{DrydenParams, DrydenState, DrydenStep};
-use super::shear::Shear;
+use super::shear::{Shear, ln_height};
 use crate::config::WindConfig;
 use crate::error::{Error, Result, check_positive};
 use nalgebra::Vector3;
@@ -73,10 +73,10 @@ pub struct WindField {
     shear: Shear,
     turbulence: bool,
     sigma_w: f64,
+    w20: f64,
     ln_level_min: f64,
+    ln_level_max: f64,
     inv_ln_ratio: f64,
-    level_min: f64,
-    level_max: f64,
     duration: f64,
     upwind_extent: f64,
     downwind_extent: f64,
@@ -147,10 +147,10 @@ impl WindField {
             shear,
             turbulence: config.turbulence,
             sigma_w: 0.1 * config.w20 * config.intensity_scale,
+            w20: config.w20,
             ln_level_min: config.level_min.ln(),
+            ln_level_max: config.level_max.ln(),
             inv_ln_ratio: 1.0 / ratio,
-            level_min: config.level_min,
-            level_max: config.level_max,
             duration,
             upwind_extent: config.upwind_extent,
             downwind_extent: config.downwind_extent,
@@ -182,11 +182,11 @@ impl WindField {
     }
 
     /// The unit-variance gust (u, v, w) at along-wind position `x` [m], height `z` [m] and
-    /// time `t` [s], before scaling by σ(z).
+    /// time `t` [s] (given as `ln_z` = ln z), before scaling by σ(z).
     #[inline]
-    fn normalised_gust(&self, x: f64, z: f64, t: f64) -> [f64; 3] {
-        let q =
-            (z.clamp(self.level_min, self.level_max).ln() - self.ln_level_min) * self.inv_ln_ratio;
+    fn normalised_gust(&self, x: f64, ln_z: f64, t: f64) -> [f64; 3] {
+        let q = (ln_z.clamp(self.ln_level_min, self.ln_level_max) - self.ln_level_min)
+            * self.inv_ln_ratio;
         let k = (q.max(0.0) as usize).min(self.levels.len() - 2);
         let wb = (q - k as f64).clamp(0.0, 1.0);
         let wa = 1.0 - wb;
@@ -228,11 +228,12 @@ impl Wind for WindField {
     #[inline]
     fn velocity(&self, position: &Vector3<f64>, t: f64) -> Vector3<f64> {
         let z = position.z;
-        let mean = self.shear.speed(z);
+        let ln_z = ln_height(z);
+        let mean = self.w20 * self.shear.factor_ln(z, ln_z);
         if !self.turbulence {
             return Vector3::new(mean, 0.0, 0.0);
         }
-        let g = self.normalised_gust(position.x, z, t);
+        let g = self.normalised_gust(position.x, ln_z, t);
         let sigma_w = self.sigma_w * self.shear.ground_factor(z);
         let sigma_u = sigma_w * DrydenParams::horizontal_ratio(z);
         Vector3::new(mean + sigma_u * g[0], sigma_u * g[1], sigma_w * g[2])

@@ -21,11 +21,20 @@ pub const SHEAR_MAX_HEIGHT: f64 = 1000.0 * FOOT;
 /// Reference height of W20, 20 ft [m].
 pub const REFERENCE_HEIGHT: f64 = 20.0 * FOOT;
 
+/// ln h for h > 0, −∞ for h ≤ 0 (so that clamping it from below works on the ground and
+/// under it), NaN for NaN: clamping ln h is clamping h, as ln is monotone.
+#[inline]
+pub fn ln_height(h: f64) -> f64 {
+    if h <= 0.0 { f64::NEG_INFINITY } else { h.ln() }
+}
+
 /// The mean-wind profile U(h) of a [`WindConfig`], ready for fast evaluation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Shear {
     w20: f64,
     ln_z0: f64,
+    ln_min: f64,
+    ln_max: f64,
     inv_ln_ref: f64,
     taper: bool,
     uniform: bool,
@@ -38,6 +47,8 @@ impl Shear {
         Self {
             w20: config.w20,
             ln_z0: z0.ln(),
+            ln_min: SHEAR_MIN_HEIGHT.ln(),
+            ln_max: SHEAR_MAX_HEIGHT.ln(),
             inv_ln_ref: 1.0 / (REFERENCE_HEIGHT / z0).ln(),
             taper: config.near_ground == NearGround::Taper,
             uniform: config.profile == WindProfile::Uniform,
@@ -54,11 +65,17 @@ impl Shear {
     /// Profile factor U(h)/W20 [-] (1 for the uniform profile).
     #[inline]
     pub fn factor(&self, h: f64) -> f64 {
+        self.factor_ln(h, ln_height(h))
+    }
+
+    /// [`Self::factor`] given `ln_h` = [`ln_height`]`(h)`, for callers that need ln h anyway.
+    #[inline]
+    pub fn factor_ln(&self, h: f64, ln_h: f64) -> f64 {
         if self.uniform {
             return 1.0;
         }
-        let clamped = h.clamp(SHEAR_MIN_HEIGHT, SHEAR_MAX_HEIGHT);
-        let f = (clamped.ln() - self.ln_z0) * self.inv_ln_ref;
+        let clamped = ln_h.clamp(self.ln_min, self.ln_max);
+        let f = (clamped - self.ln_z0) * self.inv_ln_ref;
         if self.taper && h < SHEAR_MIN_HEIGHT {
             f * h.max(0.0) / SHEAR_MIN_HEIGHT
         } else {
@@ -145,6 +162,14 @@ mod tests {
         for (h, f) in table {
             assert!((s.factor(h) - f).abs() < 1e-3, "h = {h}: {}", s.factor(h));
         }
+    }
+
+    #[test]
+    fn ln_height_is_clampable_on_and_below_the_ground() {
+        assert!(ln_height(f64::NAN).is_nan());
+        assert_eq!(ln_height(-1.0), f64::NEG_INFINITY);
+        assert_eq!(ln_height(0.0), f64::NEG_INFINITY);
+        assert_eq!(ln_height(2.5), 2.5f64.ln());
     }
 
     #[test]

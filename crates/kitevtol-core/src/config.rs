@@ -322,7 +322,7 @@ impl Default for WindConfig {
             turbulence: true,
             intensity_scale: 1.0,
             seed: 0,
-            levels: 24,
+            levels: 12,
             level_min: 10.0 * FOOT,
             level_max: 1000.0 * FOOT,
             resolution: 0.02,

@@ -31,6 +31,15 @@
 //! along x sees it Doppler-shifted by t − x/V_k, as Taylor's hypothesis says. The floor
 //! (default 0.5 m/s) keeps the time scale finite in calm air or under the tapered profile.
 //!
+//! **Vertical coherence** is set by the level spacing, a height ratio
+//! r = (level_max/level_min)^(1/(levels − 1)) (1.52 for the default 12 levels from 10 ft to
+//! 1000 ft): two points share processes only within one spacing, so their correlation falls
+//! from 1 to 0 over a height ratio r. Mean correlation between z and ρz for ρ = 1.05, 1.1,
+//! 1.25, 1.5, 2 is 0.98, 0.94, 0.70, 0.31, 0.01 with 12 levels (0.93, 0.76, 0.20, 0, 0 with
+//! 24), against 0.95, 0.91, 0.80, 0.66, 0.49 for the isotropic longitudinal correlation of w
+//! with L_w = h: nearby tether particles are coherent, widely separated ones less than in
+//! nature. Fewer levels give more coherence and a coarser blend of scale lengths.
+//!
 //! **Approximations (documented, tested bounds).** Between levels the blend of two processes
 //! with the scale lengths of h_a and h_b stands for the process at z (the variance is exact,
 //! the spectrum shape lies between the two). Linear interpolation in s between stored samples

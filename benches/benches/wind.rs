@@ -46,7 +46,7 @@ fn wind(c: &mut Criterion) {
     });
     let mut group = c.benchmark_group("construction");
     group.sample_size(10);
-    group.bench_function("wind_field_new (300 s, 24 levels)", |b| {
+    group.bench_function("wind_field_new (default config, 300 s)", |b| {
         b.iter(|| {
             black_box(
                 WindField::new(black_box(&config), 300.0).map(|f| f.covers(&Vector3::zeros(), 0.0)),

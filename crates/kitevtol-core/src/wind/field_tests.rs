@@ -226,6 +226,14 @@ fn ground_span_and_degenerate_inputs_stay_finite() {
             .iter()
             .all(|c| c.is_finite())
     );
+    // Hold (the default): on and below the ground the 3 ft mean wind and the 10 ft gust
+    // statistics are held, finite; the lowest level is used below level_min.
+    let hold = WindField::new(&config(9.0, 2), 20.0).unwrap();
+    for z in [0.0, -1.0, 1e-300] {
+        let v = hold.velocity(&at(0.0, z), 5.0);
+        assert!(v.iter().all(|c| c.is_finite()), "{z}: {v}");
+        assert_eq!(v, hold.velocity(&at(0.0, 0.5 * FOOT), 5.0));
+    }
     // Outside the span the gust is held (never garbage), and covers() says so.
     let far = f.velocity(&at(1e5, 50.0), 1e7);
     assert_eq!(far, f.velocity(&at(2e5, 50.0), 2e7));

@@ -101,6 +101,6 @@ def test_wind_figures_hold_the_model_data() -> None:
     fig = plot.release_altitude_map()
     w, h = fig.axes[0].get_lines()[0].get_data()
     assert np.interp(4.76, w, h) == pytest.approx(171.2, abs=1.5)  # h_r,max = 180 sin 72°
-    fig = plot.turbulence(duration=500.0)
+    fig = plot.turbulence_spectra(duration=500.0)
     # Time series panel: three gust components over the first 60 s.
     assert len(fig.axes[0].get_lines()) == 3 and fig.axes[0].get_lines()[0].get_xdata()[-1] <= 60.0

@@ -8,7 +8,8 @@ throughout the API.
 
 from __future__ import annotations
 
-from . import _core, wind
+from . import _core
+from . import wind
 from .config import (
     DroneConfig,
     EnvironmentConfig,

@@ -6,4 +6,4 @@ Figure, so scripts and the ``kitevtol`` command can save it.
 
 from __future__ import annotations
 
-from .wind import release_altitude_map, shear_profiles, turbulence
+from .wind import release_altitude_map, shear_profiles, turbulence_spectra

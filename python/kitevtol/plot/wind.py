@@ -71,7 +71,7 @@ def release_altitude_map(config: SystemConfig | None = None, ax: Any = None) -> 
     return fig
 
 
-def turbulence(
+def turbulence_spectra(
     w20: float = 7.717, height: float = 100 * FOOT, speed: float = 50.0, dt: float = 0.01, duration: float = 2020.0, seed: int = 0
 ) -> Any:
     """Dryden turbulence at one height: the first 60 s of u, v, w and their Welch spectra

@@ -40,7 +40,7 @@
 //! with L_w = h: nearby tether particles are coherent, widely separated ones less than in
 //! nature. Fewer levels give more coherence and a coarser blend of scale lengths.
 //!
-//! **Approximations (documented, tested bounds).** Between levels the blend of two processes
+//! **Approximations.** Between levels the blend of two processes
 //! with the scale lengths of h_a and h_b stands for the process at z (the variance is exact,
 //! the spectrum shape lies between the two). Linear interpolation in s between stored samples
 //! lowers the variance by at most ≈ 0.75·`resolution` (−1.5 % at the default 0.02 scale

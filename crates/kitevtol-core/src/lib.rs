@@ -6,7 +6,9 @@ pub mod aero;
 pub mod analysis;
 pub mod config;
 pub mod error;
+pub mod frames;
 pub mod integrate;
+pub mod model;
 pub mod wind;
 
 pub use config::SystemConfig;

@@ -1,0 +1,377 @@
+//! Consistent initial states at **full stiffness**: the kite parked at a given tether length
+//! in the plant's wind, and the kite resting on its mast with the tether hanging.
+//!
+//! Method: the static equilibrium (all velocities zero, all accelerations zero) is solved by
+//! pseudo-transient continuation (damped relaxation steps that turn into Newton steps) on the
+//! positions of the free points, with the force residual r_i = m_i a_i from the plant's own
+//! right-hand side and a central finite-difference Jacobian (dense LU, 3 (n + 4) unknowns).
+//! The initial guess is
+//! the straight-tether point-kite parking equilibrium of SPEC §2 (eq. 1-4 with Θ_t = 0, the
+//! top plate's angle-of-attack offset α_0 and the wind at the guessed kite position), with the
+//! kite's body axes in the tangential plane. No stiffness reduction is needed: the
+//! relaxation steps carry the kite to its pitch, the Newton steps converge quadratically. The result is checked by
+//! its residual (≤ 1e-6 N per point) and by integration in the tests.
+
+use super::ground::Mast;
+use super::state::{read3, write3};
+use super::system::Plant;
+use crate::error::{Error, Result};
+use crate::wind::Wind;
+use nalgebra::{DMatrix, DVector, Vector3};
+use std::f64::consts::FRAC_PI_2;
+
+/// A solved static state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParkedState {
+    /// The state vector (layout of [`super::state`]), velocities zero.
+    pub state: Vec<f64>,
+    /// Drum torque M_c that holds the tether [N m] (= −r_w ‖F_s,1‖; the default speed
+    /// set-point 0 applies it).
+    pub holding_torque: f64,
+    /// Largest force residual ‖m_i a_i‖ over the free points [N].
+    pub residual: f64,
+    /// Solver iterations used (both stages).
+    pub iterations: usize,
+}
+
+/// Largest accepted residual per point [N].
+const TOLERANCE: f64 = 1e-6;
+const MAX_ITERATIONS: usize = 200;
+
+/// The kite parked at tether length `tether_length` [m] in the plant's wind (at t = 0), with
+/// the current inputs (steering, depower; the mast and the link are ignored). The drone rests
+/// on the ground 3 m upwind of the winch.
+pub fn parked_state<W: Wind>(plant: &Plant<W>, tether_length: f64) -> Result<ParkedState> {
+    crate::error::check_positive("tether_length", tether_length, 1e5)?;
+    let mut p = plant.clone_without_supports();
+    p.inputs.winch = super::winch::WinchInput::Speed(0.0);
+    let beta = point_kite_elevation(&p, tether_length);
+    let x0 = straight_pose(&p, tether_length, tether_length, beta);
+    let free = p.layout().kcu() + 5;
+    let solved = solve_in_stages(&mut p, x0, 0..free)?;
+    // A parked kite flies: every point above the ground and every segment taut.
+    let lay = p.layout();
+    let mut tensions = vec![0.0; lay.segments];
+    plant.segment_tensions(&solved.state, &mut tensions);
+    let grounded = (0..free).any(|i| solved.state[lay.pos(i) + 2] <= 0.0);
+    if grounded || tensions.iter().any(|&t| t <= 0.0) {
+        return Err(Error::NoSolution(format!(
+            "no parking equilibrium at tether length {tether_length} m in this wind: the static \
+             solution has the kite on the ground or a slack tether"
+        )));
+    }
+    Ok(solved)
+}
+
+/// The kite held by a mast with its KCU at `kcu` [m] and its body axes in the tangential
+/// plane there, the tether of length `tether_length` hanging from the winch to the KCU in
+/// equilibrium (first guess by shooting, [`super::hanging`], then the plant's solver with
+/// drag and the tension-only tether). Returns the state and the [`Mast`] whose anchors are the kite's points; set
+/// `plant.mast` and `inputs.mast_attached` to hold the kite.
+pub fn mast_state<W: Wind>(
+    plant: &Plant<W>,
+    tether_length: f64,
+    kcu: &Vector3<f64>,
+) -> Result<(ParkedState, Mast)> {
+    crate::error::check_positive("tether_length", tether_length, 1e5)?;
+    let chord = kcu.norm();
+    if !(chord.is_finite() && chord > 0.0 && chord <= tether_length && kcu.z > 0.0) {
+        return Err(Error::config(
+            "kcu",
+            format!("({:.3}, {:.3}, {:.3})", kcu.x, kcu.y, kcu.z),
+            "above the ground, at a distance in (0, tether_length] from the winch",
+        ));
+    }
+    let mut p = plant.clone_without_supports();
+    p.inputs.winch = super::winch::WinchInput::Speed(0.0);
+    let beta = kcu.z.atan2(kcu.x.hypot(kcu.y));
+    let mut x0 = straight_pose(&p, tether_length, chord, beta);
+    // Rotate the pose about z to the KCU's azimuth.
+    let (s, c) = kcu.y.atan2(kcu.x).sin_cos();
+    for i in 0..p.layout().drone() {
+        let q = read3(&x0, 3 * i);
+        write3(
+            &mut x0,
+            3 * i,
+            &Vector3::new(c * q.x - s * q.y, s * q.x + c * q.y, q.z),
+        );
+    }
+    let lay = p.layout();
+    let anchors = std::array::from_fn(|i| read3(&x0, lay.pos(lay.kcu() + i)));
+    let params = &plant.params;
+    let rest = params.segment_length(tether_length);
+    let chain = super::hanging::Chain {
+        segments: lay.segments,
+        rest,
+        stiffness: params.tether_stiffness / rest,
+        weight: params.tether_mass_per_length * rest * params.gravity,
+    };
+    for (j, q) in chain.hang(kcu)?.iter().enumerate() {
+        write3(&mut x0, lay.pos(j), q);
+    }
+    let solved = solve(&p, x0, 0..lay.kcu())?;
+    Ok((solved, Mast::new(anchors)))
+}
+
+impl<W: Wind> Plant<W> {
+    /// A copy of the plant without the link and mast (for the static solves).
+    fn clone_without_supports(&self) -> PlantRef<'_, W> {
+        let mut inputs = self.inputs;
+        inputs.link_attached = false;
+        inputs.mast_attached = false;
+        PlantRef {
+            plant: self,
+            inputs,
+            tension_only: true,
+        }
+    }
+}
+
+/// A borrowed plant with its own inputs.
+struct PlantRef<'a, W: Wind> {
+    plant: &'a Plant<W>,
+    inputs: super::system::PlantInputs,
+    /// The tether as it is (true) or two-sided (false, the smooth first stage).
+    tension_only: bool,
+}
+
+impl<W: Wind> PlantRef<'_, W> {
+    fn layout(&self) -> super::state::StateLayout {
+        self.plant.layout()
+    }
+
+    /// Force residuals m_i a_i of the points in `free` at state `x`.
+    fn residual(&self, x: &[f64], free: &std::ops::Range<usize>, out: &mut DVector<f64>) {
+        let lay = self.layout();
+        let mut dx = vec![0.0; lay.dim()];
+        self.plant
+            .evaluate_impl(&self.inputs, 0.0, x, &mut dx, self.tension_only);
+        let mut mass = vec![0.0; lay.points()];
+        self.plant
+            .params
+            .masses(self.plant.tether_length(x), &mut mass);
+        for (k, i) in free.clone().enumerate() {
+            for c in 0..3 {
+                out[3 * k + c] = mass[i] * dx[lay.vel(i) + c];
+            }
+        }
+    }
+}
+
+/// Tether along a chord of `chord` [m] at elevation `beta` in the x-z plane, rest length
+/// `tether_length`, kite axes in the tangential plane, drone on the ground upwind.
+fn straight_pose<W: Wind>(
+    p: &PlantRef<'_, W>,
+    tether_length: f64,
+    chord: f64,
+    beta: f64,
+) -> Vec<f64> {
+    let lay = p.layout();
+    let params = &p.plant.params;
+    let mut x = vec![0.0; lay.dim()];
+    let er = Vector3::new(beta.cos(), 0.0, beta.sin());
+    // A parabola whose length matches the rest length (c + 8 s²/3c = l), sagging
+    // perpendicular to the chord in the vertical plane; straight when l ≤ c.
+    let sag = (3.0 * chord * (tether_length - chord).max(0.0) / 8.0).sqrt();
+    let down = Vector3::new(beta.sin(), 0.0, -beta.cos());
+    let n = lay.segments;
+    for j in 0..n {
+        let f = (j + 1) as f64 / n as f64;
+        write3(
+            &mut x,
+            lay.pos(j),
+            &(er * (chord * f) + down * (4.0 * sag * f * (1.0 - f))),
+        );
+    }
+    let axes = [
+        Vector3::new(-beta.sin(), 0.0, beta.cos()),
+        Vector3::y(),
+        -er,
+    ];
+    let pts = params.kite.place(&(er * chord), &axes);
+    for (i, q) in pts.iter().enumerate() {
+        write3(&mut x, lay.pos(lay.kcu() + i), q);
+    }
+    let sink = params.gravity / params.options.ground.stiffness;
+    write3(
+        &mut x,
+        lay.pos(lay.drone()),
+        &Vector3::new(-3.0, 0.0, -sink),
+    );
+    x[lay.theta()] = tether_length / params.drum_radius;
+    x
+}
+
+/// Elevation of the straight-tether point kite in parking (SPEC §2, eq. 1-4, Θ_t = 0): the
+/// root of tan β = (L − m g)/D with α = π/2 − β + α_0, found by scanning and bisection; the
+/// wind is taken at the kite's guessed position (two passes). Falls back to 60° if no root.
+fn point_kite_elevation<W: Wind>(p: &PlantRef<'_, W>, tether_length: f64) -> f64 {
+    let params = &p.plant.params;
+    let m = params.kcu_mass + params.kite.masses.iter().sum::<f64>();
+    let mut beta = 60f64.to_radians();
+    for _ in 0..2 {
+        let pos = Vector3::new(beta.cos(), 0.0, beta.sin()) * tether_length;
+        let vw = p.plant.wind.velocity(&pos, 0.0).norm();
+        let q = 0.5 * params.air_density * vw * vw * params.area;
+        let f = |b: f64| {
+            let alpha = FRAC_PI_2 - b + params.alpha_zero;
+            b.tan() * q * params.polar.cd(alpha) - (q * params.polar.cl(alpha) - m * params.gravity)
+        };
+        let grid: Vec<f64> = (10..=89).map(|d| (d as f64).to_radians()).collect();
+        if let Some(w) = grid.windows(2).rev().find(|w| f(w[0]) * f(w[1]) <= 0.0) {
+            let (mut lo, mut hi) = (w[0], w[1]);
+            for _ in 0..60 {
+                let mid = 0.5 * (lo + hi);
+                if f(lo) * f(mid) <= 0.0 {
+                    hi = mid
+                } else {
+                    lo = mid
+                }
+            }
+            beta = 0.5 * (lo + hi);
+        }
+    }
+    beta
+}
+
+/// Solves with a two-sided tether first (smooth: no slack kinks while the shape forms), then
+/// with the real tension-only tether from there (at a taut equilibrium both coincide, so the
+/// second stage only confirms it, or continues if some segment is slack).
+fn solve_in_stages<W: Wind>(
+    p: &mut PlantRef<'_, W>,
+    x0: Vec<f64>,
+    free: std::ops::Range<usize>,
+) -> Result<ParkedState> {
+    p.tension_only = false;
+    let (start, used) =
+        solve(p, x0.clone(), free.clone()).map_or((x0, 0), |s| (s.state, s.iterations));
+    p.tension_only = true;
+    let mut solved = solve(p, start, free)?;
+    solved.iterations += used;
+    Ok(solved)
+}
+
+/// Pseudo-transient continuation on the positions of the points in `free`: each step solves
+/// (M/Δτ − J) δ = r (M the point masses, Δτ [s²] a pseudo time step), which is a damped
+/// relaxation step while Δτ is small and Newton's step as Δτ grows (switched evolution
+/// relaxation, Δτ ← Δτ ‖r_old‖/‖r_new‖, growing at least 1.5× while ‖r‖ falls). A step that raises ‖r‖ more than fourfold is retried
+/// with Δτ/4.
+fn solve<W: Wind>(
+    p: &PlantRef<'_, W>,
+    mut x: Vec<f64>,
+    free: std::ops::Range<usize>,
+) -> Result<ParkedState> {
+    let lay = p.layout();
+    let m = 3 * free.len();
+    let off = lay.pos(free.start);
+    let mut mass = vec![0.0; lay.points()];
+    p.plant.params.masses(p.plant.tether_length(&x), &mut mass);
+    let mut r = DVector::zeros(m);
+    let mut r_try = DVector::zeros(m);
+    let mut jac = DMatrix::zeros(m, m);
+    let (mut rp, mut rm) = (DVector::zeros(m), DVector::zeros(m));
+    p.residual(&x, &free, &mut r);
+    let max_point = |r: &DVector<f64>| {
+        (0..m / 3)
+            .map(|k| r.fixed_rows::<3>(3 * k).norm())
+            .fold(0.0, f64::max)
+    };
+    let mut dtau = 0.01;
+    for it in 0..MAX_ITERATIONS {
+        let res = max_point(&r);
+        if res <= TOLERANCE {
+            return Ok(finish(p, x, res, it));
+        }
+        for c in 0..m {
+            let h = 1e-6 * (1.0 + x[off + c].abs());
+            let x0 = x[off + c];
+            x[off + c] = x0 + h;
+            p.residual(&x, &free, &mut rp);
+            x[off + c] = x0 - h;
+            p.residual(&x, &free, &mut rm);
+            x[off + c] = x0;
+            jac.set_column(c, &((&rp - &rm) / (2.0 * h)));
+        }
+        let norm0 = r.norm();
+        loop {
+            let mut a = -&jac;
+            for (k, i) in free.clone().enumerate() {
+                for c in 0..3 {
+                    a[(3 * k + c, 3 * k + c)] += mass[i] / dtau;
+                }
+            }
+            let step = a
+                .lu()
+                .solve(&r)
+                .ok_or_else(|| Error::NoSolution("static equilibrium: singular Jacobian".into()))?;
+            let mut xt = x.clone();
+            for c in 0..m {
+                xt[off + c] += step[c];
+            }
+            p.residual(&xt, &free, &mut r_try);
+            let norm1 = r_try.norm();
+            if norm1 < 4.0 * norm0 || dtau < 1e-8 {
+                let ratio = norm0 / norm1.max(1e-300);
+                dtau = (dtau * if ratio > 1.0 { ratio.max(1.5) } else { ratio }).min(1e12);
+                x = xt;
+                std::mem::swap(&mut r, &mut r_try);
+                break;
+            }
+            dtau *= 0.25;
+        }
+    }
+    Err(Error::NoSolution(format!(
+        "static equilibrium not found in {MAX_ITERATIONS} iterations (residual {:.3e} N): \
+         is there a parking equilibrium in this wind?",
+        max_point(&r)
+    )))
+}
+
+fn finish<W: Wind>(
+    p: &PlantRef<'_, W>,
+    x: Vec<f64>,
+    residual: f64,
+    iterations: usize,
+) -> ParkedState {
+    let lay = p.layout();
+    let mut dx = vec![0.0; lay.dim()];
+    let diag = p.plant.evaluate_with(&p.inputs, 0.0, &x, &mut dx);
+    ParkedState {
+        state: x,
+        holding_torque: diag.winch_torque,
+        residual,
+        iterations,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::SystemConfig;
+    use crate::model::params::{PlantOptions, PlantParams};
+    use crate::wind::UniformWind;
+
+    #[test]
+    fn parked_kite_is_a_static_equilibrium() {
+        let params =
+            PlantParams::new(&SystemConfig::default(), 6, PlantOptions::default()).unwrap();
+        let plant = Plant::new(params, UniformWind(Vector3::new(10.0, 0.0, 0.0)));
+        let s = parked_state(&plant, 100.0).unwrap();
+        assert!(s.residual <= TOLERANCE, "{s:?}");
+        let o = plant.outputs(0.0, &s.state);
+        // The winch holds the tether (M_c = −r T) and the kite is high in the sky.
+        assert!((s.holding_torque + plant.params.drum_radius * o.tether_force).abs() < 1e-9);
+        assert!(o.elevation > 0.9 && o.elevation < 1.45, "{}", o.elevation);
+    }
+
+    #[test]
+    fn no_wind_means_no_parking() {
+        let params =
+            PlantParams::new(&SystemConfig::default(), 6, PlantOptions::default()).unwrap();
+        let plant = Plant::new(params, UniformWind(Vector3::zeros()));
+        assert!(matches!(
+            parked_state(&plant, 100.0),
+            Err(Error::NoSolution(_))
+        ));
+    }
+}

@@ -1,0 +1,126 @@
+//! The shape of a tether hanging under its weight between the winch (origin) and a fixed top
+//! point, by shooting: given the tension vector S of the top segment, the particles follow
+//! one by one downwards (segment length L + T/k, S_{j−1} = S_j − m g ẑ at each particle),
+//! and Newton's method on the three components of S makes the chain end at the winch. The
+//! first S comes from the inextensible continuous catenary. Air drag is left out (it is a
+//! first guess that the plant's own equilibrium solver then polishes).
+
+use crate::error::{Error, Result};
+use nalgebra::{Matrix3, Vector3};
+
+/// A uniform chain of `segments` segments of rest length `rest` [m], stiffness `k` [N/m],
+/// particle weight `weight` [N].
+pub struct Chain {
+    /// Number of segments n.
+    pub segments: usize,
+    /// Rest length L of one segment [m].
+    pub rest: f64,
+    /// Stiffness k of one segment [N/m].
+    pub stiffness: f64,
+    /// Weight m g of one particle [N].
+    pub weight: f64,
+}
+
+impl Chain {
+    /// Positions of the n − 1 particles (bottom first) into `out`; returns the bottom end.
+    fn walk(
+        &self,
+        top: &Vector3<f64>,
+        s_top: &Vector3<f64>,
+        out: &mut [Vector3<f64>],
+    ) -> Vector3<f64> {
+        let (mut p, mut s) = (*top, *s_top);
+        for j in (0..self.segments).rev() {
+            let t = s.norm();
+            p -= s / t * (self.rest + t / self.stiffness);
+            if j > 0 {
+                out[j - 1] = p;
+                s -= Vector3::new(0.0, 0.0, self.weight);
+            }
+        }
+        p
+    }
+
+    /// Particle positions (bottom first, n − 1 of them) of the chain hanging from the origin
+    /// to `top`.
+    pub fn hang(&self, top: &Vector3<f64>) -> Result<Vec<Vector3<f64>>> {
+        let mut out = vec![Vector3::zeros(); self.segments.saturating_sub(1)];
+        let mut s = self.catenary_guess(top);
+        for _ in 0..100 {
+            let miss = self.walk(top, &s, &mut out);
+            if miss.norm() < 1e-10 * (1.0 + top.norm()) {
+                return Ok(out);
+            }
+            let mut jac = Matrix3::zeros();
+            for c in 0..3 {
+                let h = 1e-7 * (1.0 + s.norm());
+                let mut sp = s;
+                sp[c] += h;
+                jac.set_column(c, &((self.walk(top, &sp, &mut out) - miss) / h));
+            }
+            let step = jac.lu().solve(&(-miss)).ok_or_else(|| {
+                Error::NoSolution("hanging tether: singular shooting Jacobian".into())
+            })?;
+            s += step;
+        }
+        Err(Error::NoSolution(
+            "hanging tether: shooting did not converge".into(),
+        ))
+    }
+
+    /// Top tension of the inextensible catenary with the same weight per length through the
+    /// origin and `top`: z = a cosh((x − x_v)/a) + c with √(l² − h²) = 2 a sinh(d/2a).
+    fn catenary_guess(&self, top: &Vector3<f64>) -> Vector3<f64> {
+        let len = self.rest * self.segments as f64;
+        let d = top.x.hypot(top.y).max(1e-9);
+        let h = top.z;
+        let target = (len * len - h * h).max(d * d * (1.0 + 1e-12)).sqrt();
+        let (mut lo, mut hi) = (1e-6 * len, 1e6 * len);
+        for _ in 0..200 {
+            let a = (lo * hi).sqrt();
+            if 2.0 * a * (d / (2.0 * a)).sinh() > target {
+                lo = a
+            } else {
+                hi = a
+            }
+        }
+        let a = (lo * hi).sqrt();
+        let xv = 0.5 * d - a * (h / len).clamp(-0.999_999, 0.999_999).atanh();
+        let horizontal = a * self.weight / self.rest;
+        let vertical = horizontal * ((d - xv) / a).sinh();
+        let e = Vector3::new(top.x / d, top.y / d, 0.0);
+        e * horizontal + Vector3::new(0.0, 0.0, vertical)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn chain_ends_at_the_origin_and_balances_forces() {
+        let c = Chain {
+            segments: 20,
+            rest: 5.1,
+            stiffness: 1e5,
+            weight: 0.5,
+        };
+        let top = Vector3::new(60.0, 10.0, 80.0);
+        let p = c.hang(&top).unwrap();
+        // Every particle: the two segment forces and its weight balance (to rounding).
+        let pts: Vec<Vector3<f64>> = std::iter::once(Vector3::zeros())
+            .chain(p)
+            .chain([top])
+            .collect();
+        let force = |a: &Vector3<f64>, b: &Vector3<f64>| {
+            let d = b - a;
+            d / d.norm() * (c.stiffness * (d.norm() - c.rest))
+        };
+        for j in 1..20 {
+            let f = force(&pts[j], &pts[j + 1])
+                - force(&pts[j - 1], &pts[j])
+                - Vector3::new(0.0, 0.0, c.weight);
+            assert!(f.norm() < 1e-6, "{j}: {f}");
+        }
+    }
+}

@@ -1,0 +1,3 @@
+//! Integration tests of kitevtol-core (one binary, one module per area).
+
+mod plant;

@@ -1,0 +1,9 @@
+//! Physics checks of the coupled plant (model/): free fall, catenary, energy, link momentum,
+//! the parked equilibrium.
+
+mod catenary;
+mod energy;
+mod free_fall;
+mod link;
+mod parked;
+mod support;

@@ -12,7 +12,8 @@ use std::hint::black_box;
 fn bench_rhs(c: &mut Criterion) {
     let cfg = SystemConfig::default();
     for segments in [6, 30] {
-        let params = PlantParams::new(&cfg, segments, PlantOptions::default()).expect("default config");
+        let params =
+            PlantParams::new(&cfg, segments, PlantOptions::default()).expect("default config");
         let plant = Plant::new(params, UniformWind(Vector3::new(10.0, 0.0, 0.0)));
         let x = parked_state(&plant, 100.0).expect("parked state").state;
         let mut dx = vec![0.0; plant.dim()];

@@ -3,6 +3,7 @@
 
 mod config;
 mod errors;
+mod plant;
 
 #[pyo3::pymodule]
 mod _core {
@@ -12,6 +13,9 @@ mod _core {
     use crate::config::{
         config_from_toml, config_to_toml, default_config_json, polar_eval, validate_config_json,
     };
+
+    #[pymodule_export]
+    use crate::plant::Plant;
 
     #[pymodule_init]
     fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {

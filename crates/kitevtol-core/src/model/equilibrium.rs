@@ -46,7 +46,13 @@ pub fn parked_state<W: Wind>(plant: &Plant<W>, tether_length: f64) -> Result<Par
     let mut p = plant.clone_without_supports();
     p.inputs.winch = super::winch::WinchInput::Speed(0.0);
     let beta = point_kite_elevation(&p, tether_length);
-    let x0 = straight_pose(&p, tether_length, tether_length, beta);
+    let mut x0 = straight_pose(&p, tether_length, tether_length, beta);
+    // Turn the guess downwind: the azimuth of the wind at the guessed kite position.
+    let guess = Vector3::new(beta.cos(), 0.0, beta.sin()) * tether_length;
+    let w = plant.wind.velocity(&guess, 0.0);
+    if w.x.hypot(w.y) > 0.0 {
+        rotate_about_z(&mut x0, p.layout().drone(), w.y.atan2(w.x));
+    }
     let free = p.layout().kcu() + 5;
     let solved = solve_in_stages(&mut p, x0, 0..free)?;
     // A parked kite flies: every point above the ground and every segment taut.
@@ -86,16 +92,7 @@ pub fn mast_state<W: Wind>(
     p.inputs.winch = super::winch::WinchInput::Speed(0.0);
     let beta = kcu.z.atan2(kcu.x.hypot(kcu.y));
     let mut x0 = straight_pose(&p, tether_length, chord, beta);
-    // Rotate the pose about z to the KCU's azimuth.
-    let (s, c) = kcu.y.atan2(kcu.x).sin_cos();
-    for i in 0..p.layout().drone() {
-        let q = read3(&x0, 3 * i);
-        write3(
-            &mut x0,
-            3 * i,
-            &Vector3::new(c * q.x - s * q.y, s * q.x + c * q.y, q.z),
-        );
-    }
+    rotate_about_z(&mut x0, p.layout().drone(), kcu.y.atan2(kcu.x));
     let lay = p.layout();
     let anchors = std::array::from_fn(|i| read3(&x0, lay.pos(lay.kcu() + i)));
     let params = &plant.params;
@@ -155,6 +152,19 @@ impl<W: Wind> PlantRef<'_, W> {
                 out[3 * k + c] = mass[i] * dx[lay.vel(i) + c];
             }
         }
+    }
+}
+
+/// Rotates the positions of the first `points` points of `x` by `angle` [rad] about z_W.
+fn rotate_about_z(x: &mut [f64], points: usize, angle: f64) {
+    let (s, c) = angle.sin_cos();
+    for i in 0..points {
+        let q = read3(x, 3 * i);
+        write3(
+            x,
+            3 * i,
+            &Vector3::new(c * q.x - s * q.y, s * q.x + c * q.y, q.z),
+        );
     }
 }
 
@@ -362,6 +372,23 @@ mod tests {
         // The winch holds the tether (M_c = −r T) and the kite is high in the sky.
         assert!((s.holding_torque + plant.params.drum_radius * o.tether_force).abs() < 1e-9);
         assert!(o.elevation > 0.9 && o.elevation < 1.45, "{}", o.elevation);
+    }
+
+    #[test]
+    fn oblique_wind_parks_downwind() {
+        // Wind from 6.3° off the x axis and slightly downward: the kite parks at that azimuth.
+        let params =
+            PlantParams::new(&SystemConfig::default(), 6, PlantOptions::default()).unwrap();
+        let plant = Plant::new(params, UniformWind(Vector3::new(9.0, 1.0, -0.5)));
+        let s = parked_state(&plant, 100.0).unwrap();
+        let o = plant.outputs(0.0, &s.state);
+        // The side force of a symmetric kite in its own wind axis vanishes, so the azimuth is
+        // the wind's to within the tether's small asymmetric sag (0.5°).
+        assert!(
+            (o.azimuth - (1f64 / 9.0).atan()).abs() < 0.5f64.to_radians(),
+            "{}",
+            o.azimuth
+        );
     }
 
     #[test]

@@ -72,7 +72,9 @@ pub fn parked_state<W: Wind>(plant: &Plant<W>, tether_length: f64) -> Result<Par
 /// The kite held by a mast with its KCU at `kcu` [m] and its body axes in the tangential
 /// plane there, the tether of length `tether_length` hanging from the winch to the KCU in
 /// equilibrium (first guess by shooting, [`super::hanging`], then the plant's solver with
-/// drag and the tension-only tether). Returns the state and the [`Mast`] whose anchors are the kite's points; set
+/// drag and the tension-only tether). A very slack tether in strong wind, whose drag is as
+/// large as its tension, can defeat the solver ([`Error::NoSolution`]); solve in calm air then
+/// and let the dynamics blow the tether into shape. Returns the state and the [`Mast`] whose anchors are the kite's points; set
 /// `plant.mast` and `inputs.mast_attached` to hold the kite.
 pub fn mast_state<W: Wind>(
     plant: &Plant<W>,
@@ -106,7 +108,7 @@ pub fn mast_state<W: Wind>(
     for (j, q) in chain.hang(kcu)?.iter().enumerate() {
         write3(&mut x0, lay.pos(j), q);
     }
-    let solved = solve(&p, x0, 0..lay.kcu())?;
+    let solved = solve_in_stages(&mut p, x0, 0..lay.kcu())?;
     Ok((solved, Mast::new(anchors)))
 }
 
@@ -293,7 +295,9 @@ fn solve<W: Wind>(
             return Ok(finish(p, x, res, it));
         }
         for c in 0..m {
-            let h = 1e-6 * (1.0 + x[off + c].abs());
+            // Small enough to stay on one side of a tension-only kink: a hanging tether's
+            // strain T/EA can be 1e-6 (Newton then fails with h = 1e-6 m).
+            let h = 1e-8 * (1.0 + x[off + c].abs());
             let x0 = x[off + c];
             x[off + c] = x0 + h;
             p.residual(&x, &free, &mut rp);

@@ -1,7 +1,7 @@
 //! The shape of a tether hanging under its weight between the winch (origin) and a fixed top
 //! point, by shooting: given the tension vector S of the top segment, the particles follow
 //! one by one downwards (segment length L + T/k, S_{j−1} = S_j − m g ẑ at each particle),
-//! and Newton's method on the three components of S makes the chain end at the winch. The
+//! and Newton's method (with backtracking) on the three components of S makes the chain end at the winch. The
 //! first S comes from the inextensible continuous catenary. Air drag is left out (it is a
 //! first guess that the plant's own equilibrium solver then polishes).
 
@@ -61,7 +61,17 @@ impl Chain {
             let step = jac.lu().solve(&(-miss)).ok_or_else(|| {
                 Error::NoSolution("hanging tether: singular shooting Jacobian".into())
             })?;
-            s += step;
+            // Backtrack while the miss grows (far from the solution the walk is very
+            // nonlinear: a slack guess flips the chain).
+            let mut lambda = 1.0;
+            while lambda > 1e-6 {
+                let trial = s + step * lambda;
+                if trial.norm() > 0.0 && self.walk(top, &trial, &mut out).norm() < miss.norm() {
+                    break;
+                }
+                lambda *= 0.5;
+            }
+            s += step * lambda;
         }
         Err(Error::NoSolution(
             "hanging tether: shooting did not converge".into(),
@@ -75,7 +85,7 @@ impl Chain {
         let d = top.x.hypot(top.y).max(1e-9);
         let h = top.z;
         let target = (len * len - h * h).max(d * d * (1.0 + 1e-12)).sqrt();
-        let (mut lo, mut hi) = (1e-6 * len, 1e6 * len);
+        let (mut lo, mut hi) = (1e-6 * len, 1e3 * len);
         for _ in 0..200 {
             let a = (lo * hi).sqrt();
             if 2.0 * a * (d / (2.0 * a)).sinh() > target {

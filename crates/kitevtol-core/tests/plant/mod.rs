@@ -5,5 +5,7 @@ mod catenary;
 mod energy;
 mod free_fall;
 mod link;
+mod mast;
 mod parked;
+mod reel;
 mod support;

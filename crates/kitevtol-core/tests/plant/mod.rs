@@ -8,4 +8,5 @@ mod link;
 mod mast;
 mod parked;
 mod reel;
+mod steering;
 mod support;

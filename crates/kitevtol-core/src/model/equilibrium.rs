@@ -396,6 +396,20 @@ mod tests {
     }
 
     #[test]
+    fn a_borrowed_wind_drives_the_plant() {
+        let params =
+            PlantParams::new(&SystemConfig::default(), 6, PlantOptions::default()).unwrap();
+        let wind = UniformWind(Vector3::new(10.0, 0.0, 0.0));
+        let owned = Plant::new(params.clone(), wind);
+        let borrowed = Plant::new(params, &wind);
+        let (a, b) = (
+            parked_state(&owned, 80.0).unwrap(),
+            parked_state(&borrowed, 80.0).unwrap(),
+        );
+        assert_eq!(a.state, b.state);
+    }
+
+    #[test]
     fn no_wind_means_no_parking() {
         let params =
             PlantParams::new(&SystemConfig::default(), 6, PlantOptions::default()).unwrap();

@@ -17,6 +17,15 @@ use crate::integrate::OdeSystem;
 use crate::wind::Wind;
 use nalgebra::Vector3;
 
+/// A borrowed wind is a wind, so a simulator can lend its `WindField` to the plant
+/// (`Plant<&WindField>`).
+impl<W: Wind + ?Sized> Wind for &W {
+    #[inline]
+    fn velocity(&self, position: &Vector3<f64>, t: f64) -> Vector3<f64> {
+        (**self).velocity(position, t)
+    }
+}
+
 /// Largest number of points (buffers of the right-hand side live on the stack).
 pub(crate) const MAX_POINTS: usize = SEGMENTS_RANGE.1 + 5;
 

@@ -12,7 +12,7 @@ use kitevtol_core::wind::UniformWind;
 /// returns the headings at every sample.
 fn fly(
     p: &mut Plant<UniformWind>,
-    x: &mut Vec<f64>,
+    x: &mut [f64],
     seconds: f64,
     law: impl Fn(f64, f64) -> f64,
 ) -> Vec<f64> {

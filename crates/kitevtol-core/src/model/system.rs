@@ -300,7 +300,7 @@ impl<W: Wind> Plant<W> {
         dx[th] = omega;
         dx[om] = self
             .winch
-            .acceleration(&inputs.winch, omega, diag.winch_tension);
+            .acceleration_with(diag.winch_torque, omega, diag.winch_tension);
         diag
     }
 }

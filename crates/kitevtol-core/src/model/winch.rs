@@ -57,11 +57,16 @@ impl WinchModel {
         m.clamp(-self.max_torque, self.max_torque)
     }
 
-    /// Drum acceleration ω̇_w [rad/s²] of eq. 22.
+    /// Drum acceleration ω̇_w [rad/s²] of eq. 22 under the applied torque `m` [N m].
+    #[inline]
+    pub fn acceleration_with(&self, m: f64, omega: f64, tension: f64) -> f64 {
+        (self.radius * tension - self.friction * omega + m) / self.inertia
+    }
+
+    /// Drum acceleration ω̇_w [rad/s²] of eq. 22 for `input`.
     #[inline]
     pub fn acceleration(&self, input: &WinchInput, omega: f64, tension: f64) -> f64 {
-        let m = self.torque(input, omega, tension);
-        (self.radius * tension - self.friction * omega + m) / self.inertia
+        self.acceleration_with(self.torque(input, omega, tension), omega, tension)
     }
 }
 

@@ -80,6 +80,9 @@ fn parked_kite_settles_and_matches_the_point_kite() {
         // pull the bridle forward: Θ_t < 0).
         assert!((o.elevation - beta_pm).abs() < 2f64.to_radians());
         assert!(o.pitch < -5f64.to_radians() && o.pitch > -15f64.to_radians());
+        // Symmetric flight in the x-z plane: no roll, heading to the zenith, zero azimuth
+        // (1e-6 rad: the solver's residual).
+        assert!(o.roll.abs() < 1e-6 && o.heading.abs() < 1e-6 && o.azimuth.abs() < 1e-6);
         assert!(beta_pm0 - o.elevation > 2f64.to_radians());
     }
 }

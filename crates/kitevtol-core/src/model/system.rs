@@ -314,3 +314,58 @@ impl<W: Wind> OdeSystem for Plant<W> {
         self.evaluate(t, x, dx);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::SystemConfig;
+    use crate::model::params::PlantOptions;
+    use crate::model::parked_state;
+    use crate::wind::UniformWind;
+    use std::alloc::{GlobalAlloc, Layout, System};
+    use std::cell::Cell;
+
+    /// Counts the allocations of the current thread (the test harness runs tests in threads).
+    struct Counting;
+    thread_local! {
+        static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+    }
+    // SAFETY: forwards to the system allocator; the counter is a const-initialised
+    // thread-local Cell without destructor, so touching it never allocates.
+    unsafe impl GlobalAlloc for Counting {
+        unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+            let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+            // SAFETY: same contract as the caller's.
+            unsafe { System.alloc(layout) }
+        }
+        unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+            // SAFETY: same contract as the caller's.
+            unsafe { System.dealloc(ptr, layout) }
+        }
+    }
+    #[global_allocator]
+    static COUNTING: Counting = Counting;
+
+    #[test]
+    fn rhs_does_not_allocate() {
+        let params =
+            PlantParams::new(&SystemConfig::default(), 30, PlantOptions::default()).unwrap();
+        let mut plant = Plant::new(params, UniformWind(Vector3::new(10.0, 0.0, 0.0)));
+        let mut x = parked_state(&plant, 100.0).unwrap().state;
+        let lay = plant.layout();
+        x[lay.pos(lay.drone()) + 2] = -0.1; // in the ground
+        plant.inputs.link_attached = true;
+        plant.inputs.thrust = Vector3::new(0.0, 0.0, 1e3);
+        plant.inputs.winch = WinchInput::Speed(1.0);
+        let mut dx = vec![0.0; plant.dim()];
+        let before = ALLOCATIONS.with(|c| c.get());
+        for k in 0..100 {
+            plant.rhs(k as f64 * 1e-3, &x, &mut dx);
+        }
+        assert_eq!(ALLOCATIONS.with(|c| c.get()), before);
+        // The counter does count: one vector is one allocation.
+        let v = std::hint::black_box(vec![0u8; 16]);
+        assert_eq!(ALLOCATIONS.with(|c| c.get()), before + 1);
+        drop(v);
+    }
+}

@@ -86,3 +86,32 @@ fn parked_kite_settles_and_matches_the_point_kite() {
         assert!(beta_pm0 - o.elevation > 2f64.to_radians());
     }
 }
+
+/// The solver converges at full stiffness over the range the scenarios use, and the
+/// parked elevation is a property of the physics, not of the discretisation.
+#[test]
+fn parked_state_over_lengths_segments_and_winds() {
+    let cfg = SystemConfig::default();
+    for vw in [7.0, 9.0, 14.0] {
+        let mut previous = f64::INFINITY;
+        for l in [20.0, 50.0, 150.0, 300.0] {
+            let beta: Vec<f64> = [6, 15, 30]
+                .iter()
+                .map(|&n| {
+                    let p = plant(&cfg, n, PlantOptions::default(), vw);
+                    let s = parked_state(&p, l).unwrap();
+                    p.outputs(0.0, &s.state).elevation
+                })
+                .collect();
+            // Measured: 6 and 30 segments agree to 0.02°.
+            assert!(
+                (beta[0] - beta[2]).abs() < 0.05f64.to_radians(),
+                "{vw} {l} {beta:?}"
+            );
+            // A longer tether weighs and drags more: the kite parks lower (measured 66.9° →
+            // 53.3° from 20 m to 300 m at 7 m/s).
+            assert!(beta[2] < previous);
+            previous = beta[2];
+        }
+    }
+}

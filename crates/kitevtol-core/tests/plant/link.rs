@@ -66,3 +66,54 @@ fn link_forces_balance() {
     }
     assert_eq!(p.outputs(0.0, &x).link_tension, 0.0);
 }
+
+/// A hovering drone pulling on the parked kite through the link: the system settles and the
+/// link carries exactly what the drone's thrust leaves after its weight (momentum balance of
+/// the drone at rest), and the kite's tether force rises by the pull.
+#[test]
+fn drone_pulls_the_parked_kite_through_the_link() {
+    let cfg = SystemConfig::default();
+    let mut p = plant(&cfg, 6, PlantOptions::default(), 10.0);
+    let mut x = parked_state(&p, 100.0).unwrap().state;
+    let lay = p.layout();
+    let (b, d) = (lay.top(), lay.drone());
+    let parked_force = p.outputs(0.0, &x).tether_force;
+    let pb = lay.position(&x, b);
+    let dir = pb.normalize();
+    for c in 0..3 {
+        x[lay.pos(d) + c] = pb[c] + 5.0 * dir[c];
+    }
+    let weight = Vector3::new(0.0, 0.0, p.params.drone_mass * 9.81);
+    let pull = 60.0;
+    p.inputs.link_attached = true;
+    p.inputs.thrust = weight + dir * pull;
+    super::support::rk4(&p, 0.0, &mut x, 2e-4, 150_000, |_, _| {});
+    let o = p.outputs(30.0, &x);
+    let v = lay.velocity(&x, d).norm();
+    let drag = 0.5
+        * 1.225
+        * p.params.options.drone_drag_area
+        * (Vector3::new(10.0, 0.0, 0.0) - lay.velocity(&x, d)).norm();
+    eprintln!(
+        "tow: drone speed {v:.2e} m/s, link {:.2} N, tether {:.1} N (parked {parked_force:.1} N)",
+        o.link_tension, o.tether_force
+    );
+    // Settled (measured 3.4 mm/s after 30 s, decaying with a ≈ 9 s time constant, so the
+    // drone's m a is ≈ 2e-3 N): its forces balance, thrust − weight + drag = link force (the
+    // drag of 0.1 m² in 10 m/s, 6 N, adds to the 60 N pull: 62.2 N measured), to 1 %.
+    let d_force =
+        p.inputs.thrust - weight + (Vector3::new(10.0, 0.0, 0.0) - lay.velocity(&x, d)) * drag;
+    assert!(v < 1e-2, "{v}");
+    assert!(
+        (o.link_force - d_force).norm() < 1e-2 * d_force.norm(),
+        "{} vs {}",
+        o.link_force,
+        d_force
+    );
+    // The kite passes the pull on to the tether.
+    assert!(
+        o.tether_force > parked_force + 0.5 * pull,
+        "{} {parked_force}",
+        o.tether_force
+    );
+}

@@ -8,8 +8,7 @@ throughout the API.
 
 from __future__ import annotations
 
-from . import _core
-from . import wind
+from . import _core, model, wind
 from .config import (
     DroneConfig,
     EnvironmentConfig,

@@ -4,6 +4,7 @@
 mod config;
 mod errors;
 mod wind;
+mod plant;
 
 #[pyo3::pymodule]
 mod _core {
@@ -18,6 +19,9 @@ mod _core {
     use crate::wind::{
         PyWindField, wind_min_w20, wind_release_altitude, wind_shear_speed, wind_turbulence_series,
     };
+
+    #[pymodule_export]
+    use crate::plant::Plant;
 
     #[pymodule_init]
     fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -1,0 +1,12 @@
+//! Physics checks of the coupled plant (model/): free fall, catenary, energy, link momentum,
+//! the parked equilibrium.
+
+mod catenary;
+mod energy;
+mod free_fall;
+mod link;
+mod mast;
+mod parked;
+mod reel;
+mod steering;
+mod support;

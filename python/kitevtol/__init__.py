@@ -8,7 +8,7 @@ throughout the API.
 
 from __future__ import annotations
 
-from . import _core
+from . import _core, analysis
 from .config import (
     DroneConfig,
     EnvironmentConfig,

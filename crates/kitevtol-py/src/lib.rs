@@ -1,12 +1,18 @@
 //! kitevtol._core: the thin PyO3 layer over kitevtol-core. It converts inputs into Rust
 //! values, releases the GIL for the work, and maps errors to `kitevtol.errors`; no physics.
 
+mod analysis;
 mod config;
 mod errors;
 
 #[pyo3::pymodule]
 mod _core {
     use pyo3::prelude::*;
+
+    #[pymodule_export]
+    use crate::analysis::{
+        equilibrium_elevations, min_wind_speed, parking_map, reel_map, size_drone,
+    };
 
     #[pymodule_export]
     use crate::config::{

@@ -5,3 +5,5 @@ Figure, so scripts and the ``kitevtol`` command can save it.
 """
 
 from __future__ import annotations
+
+from .analysis import figure4, figure5, figure6, parking_map_figure, reel_map_figure

@@ -12,8 +12,9 @@
 //! 2. every sign change between neighbouring samples is refined by Brent's method to
 //!    `|α − α*| ≲ 1e-15`, i.e. a normalised residual of order 1e-15;
 //! 3. **tangencies**: where the residual comes close to zero without a sign change on the
-//!    samples (a local minimum of |R| in the interior of a run, or at a run end where the
-//!    midpoint of the end interval dips below the end value) Brent's minimiser looks for the
+//!    samples (a local minimum of |R| in the interior of a run whose parabola through the three
+//!    samples dips below a quarter of the middle value, or at a run end where the midpoint of
+//!    the end interval dips below both of its ends) Brent's minimiser looks for the
 //!    extremum between the neighbouring samples. If it crosses zero, the two roots on either side
 //!    are refined as in 2; if its |R|/F_ref is at most [`DOUBLE_ROOT_TOL`] it is reported once,
 //!    as a double root with [`Stability::Marginal`] (this is what happens at the minimum wind
@@ -35,6 +36,10 @@ pub const DOUBLE_ROOT_TOL: f64 = 1e-12;
 pub const MAX_WIND: f64 = 60.0;
 /// Largest accepted reel speed magnitude |v_ro| [m/s].
 pub const MAX_REEL_SPEED: f64 = 30.0;
+/// An interior extremum of σR is refined only when the parabola through its three samples
+/// dips below this fraction of the middle sample: 0.5°-spaced samples of the smooth residual
+/// predict the depth far better than 75 %, and at a tangency the predicted vertex is ~0.
+const SCREEN: f64 = 0.25;
 /// Bisection steps that locate the end of a feasible run (0.5° / 2⁴⁰ ≈ 1e-14 rad).
 const BOUNDARY_BISECTIONS: usize = 40;
 /// Absolute tolerance of the α refinement [rad].
@@ -91,10 +96,20 @@ pub(crate) struct Scan<'k> {
     kite: &'k PointKite,
     pitch: f64,
     points: Vec<AlphaPoint>,
+    /// Midpoints of the first and the last grid interval, for the run-end probes.
+    end_mids: [AlphaPoint; 2],
 }
 
-/// A sample of the scan: α and the residual; a NaN residual separates feasible runs.
+/// A sample of the scan: α [rad] and the normalised residual.
 type Sample = (f64, f64);
+
+/// The search state along one feasible run of samples: its first two and last two samples.
+#[derive(Debug, Default)]
+struct Run {
+    first: [Sample; 2],
+    prev: [Sample; 2],
+    len: usize,
+}
 
 impl<'k> Scan<'k> {
     /// The scan of `kite` at pitch Θ_t = `pitch` [rad] (already validated).
@@ -110,11 +125,18 @@ impl<'k> Scan<'k> {
                 };
                 kite.alpha_point(pitch, alpha)
             })
-            .collect();
+            .collect::<Vec<_>>();
+        let mid =
+            |a: &AlphaPoint, b: &AlphaPoint| kite.alpha_point(pitch, 0.5 * (a.alpha + b.alpha));
+        let end_mids = [
+            mid(&points[0], &points[1]),
+            mid(&points[n - 2], &points[n - 1]),
+        ];
         Self {
             kite,
             pitch,
             points,
+            end_mids,
         }
     }
 
@@ -123,93 +145,133 @@ impl<'k> Scan<'k> {
     }
 
     /// All equilibria of `flow` (validated speeds), sorted by elevation, written to `out`.
-    /// `samples` is scratch space, reused between calls.
-    pub(crate) fn solve(&self, flow: &Flow, samples: &mut Vec<Sample>, out: &mut Vec<Equilibrium>) {
+    /// One pass over the α grid: each sample is fed to the search of its feasible run as it
+    /// is computed, and the ends of feasible runs are located by bisection.
+    pub(crate) fn solve(&self, flow: &Flow, out: &mut Vec<Equilibrium>) {
         out.clear();
-        self.sample(flow, samples);
-        for run in samples.split(|s| s.1.is_nan()) {
-            self.solve_run(flow, run, out);
-        }
-        out.sort_by(|a, b| a.elevation.total_cmp(&b.elevation));
-    }
-
-    /// Residuals on the α grid; the ends of feasible runs are located by bisection.
-    fn sample(&self, flow: &Flow, samples: &mut Vec<Sample>) {
-        samples.clear();
+        let mut run = Run::default();
         let mut prev: Option<(f64, bool)> = None;
         for p in &self.points {
             let r = flow.residual(p);
             if let Some((a_prev, feasible_prev)) = prev
                 && feasible_prev != r.is_some()
             {
-                let (mut ok, mut bad) = if feasible_prev {
-                    (a_prev, p.alpha)
-                } else {
-                    (p.alpha, a_prev)
-                };
-                for _ in 0..BOUNDARY_BISECTIONS {
-                    let mid = 0.5 * (ok + bad);
-                    if self.residual_at(flow, mid).is_some() {
-                        ok = mid
-                    } else {
-                        bad = mid
-                    }
-                }
-                if let Some(r_ok) = self.residual_at(flow, ok) {
-                    samples.push((ok, r_ok));
+                if let Some(b) = self.boundary(flow, a_prev, p.alpha, feasible_prev) {
+                    self.feed(flow, &mut run, b, out);
                 }
                 if feasible_prev {
-                    samples.push((p.alpha, f64::NAN));
+                    self.finish(flow, &mut run, out);
                 }
             }
             if let Some(r) = r {
-                samples.push((p.alpha, r));
+                self.feed(flow, &mut run, (p.alpha, r), out);
             }
             prev = Some((p.alpha, r.is_some()));
         }
+        self.finish(flow, &mut run, out);
+        out.sort_by(|a, b| a.elevation.total_cmp(&b.elevation));
     }
 
-    /// Roots within one feasible run of samples `(α, r)`.
-    fn solve_run(&self, flow: &Flow, run: &[(f64, f64)], out: &mut Vec<Equilibrium>) {
-        // Inside a run every α has a geometry, up to rounding at the located ends: evaluate
-        // with the last good value as a guard so the solvers always see a number.
-        let f = |a: f64| self.residual_at(flow, a).unwrap_or(0.0);
-        for (j, &(a, r)) in run.iter().enumerate() {
-            if r == 0.0 {
-                self.push(flow, a, Stability::Marginal, out);
-            }
-            if let Some(&(b, rb)) = run.get(j + 1)
-                && r * rb < 0.0
-            {
-                let root = brent_root(f, a, b, r, rb, ALPHA_TOL);
-                self.push(flow, root, stability(r), out);
-            }
-        }
-        let m = run.len();
-        for j in 0..m {
-            let (_, r) = run[j];
-            let sigma = r.signum();
-            let up = |k: usize| sigma * run[k].1;
-            let interval = if j > 0 && j + 1 < m {
-                (up(j - 1) > 0.0 && up(j + 1) > 0.0 && up(j) < up(j - 1) && up(j) <= up(j + 1))
-                    .then(|| (run[j - 1].0, run[j + 1].0))
-            } else if m >= 2 && r != 0.0 {
-                let k = if j == 0 { 1 } else { m - 2 };
-                let mid = 0.5 * (run[j].0 + run[k].0);
-                (up(k) > 0.0 && sigma * f(mid) < up(j)).then(|| (run[j].0, run[k].0))
+    /// The feasible end `(α, r)` of a run between grid samples `a_prev` and `a`, by bisection.
+    fn boundary(&self, flow: &Flow, a_prev: f64, a: f64, feasible_prev: bool) -> Option<Sample> {
+        let (mut ok, mut bad) = if feasible_prev {
+            (a_prev, a)
+        } else {
+            (a, a_prev)
+        };
+        for _ in 0..BOUNDARY_BISECTIONS {
+            let mid = 0.5 * (ok + bad);
+            if self.residual_at(flow, mid).is_some() {
+                ok = mid
             } else {
-                None
-            };
-            if let Some((lo, hi)) = interval {
-                self.tangency(flow, sigma, lo.min(hi), lo.max(hi), out);
+                bad = mid
             }
         }
+        self.residual_at(flow, ok).map(|r| (ok, r))
+    }
+
+    /// Adds the next sample `s` of a run: exact zeros, sign changes against the previous
+    /// sample, and interior minima of |R| without a sign change (screened by a parabola).
+    fn feed(&self, flow: &Flow, run: &mut Run, s: Sample, out: &mut Vec<Equilibrium>) {
+        let (a, r) = s;
+        if r == 0.0 {
+            self.push(flow, a, Stability::Marginal, out);
+        }
+        if run.len >= 1 {
+            let (pa, pr) = run.prev[1];
+            if pr * r < 0.0 {
+                // Inside a run every α has a geometry, up to rounding at the located ends,
+                // where a missing value reads as 0 (`push` re-checks the root).
+                let f = |x: f64| self.residual_at(flow, x).unwrap_or(0.0);
+                let root = brent_root(f, pa, a, pr, r, ALPHA_TOL);
+                self.push(flow, root, stability(pr), out);
+            }
+        }
+        if run.len >= 2 {
+            let [w0, w1] = run.prev;
+            let (g0, g1, g2) = (w0.1.abs(), w1.1.abs(), r.abs());
+            if g1 < g0 && g1 <= g2 && w0.1 * w1.1 > 0.0 && w1.1 * r > 0.0 {
+                let sigma = w1.1.signum();
+                let pts = [w0, w1, s].map(|(x, y)| (x, sigma * y));
+                if parabola_min(pts) <= SCREEN * g1 {
+                    self.tangency(flow, sigma, w0.0, a, out);
+                }
+            }
+        }
+        if run.len < 2 {
+            run.first[run.len] = s;
+        }
+        run.prev = [run.prev[1], s];
+        run.len += 1;
+    }
+
+    /// Closes a run: a dip inside either end interval, seen by its midpoint.
+    fn finish(&self, flow: &Flow, run: &mut Run, out: &mut Vec<Equilibrium>) {
+        if run.len >= 2 {
+            self.end_probe(flow, run.first[0], run.first[1], out);
+        }
+        if run.len >= 3 {
+            self.end_probe(flow, run.prev[1], run.prev[0], out);
+        }
+        run.len = 0;
+    }
+
+    /// At a run end `(a0, r0)` with neighbour `(a1, r1)` of the same sign, looks for a root
+    /// pair between them when the midpoint residual dips below both.
+    fn end_probe(
+        &self,
+        flow: &Flow,
+        (a0, r0): Sample,
+        (a1, r1): Sample,
+        out: &mut Vec<Equilibrium>,
+    ) {
+        if r0 * r1 > 0.0 {
+            let sigma = r0.signum();
+            if sigma * self.probe(flow, a0, a1) < r0.abs().min(r1.abs()) {
+                self.tangency(flow, sigma, a0.min(a1), a0.max(a1), out);
+            }
+        }
+    }
+
+    /// The residual midway between `a` and `b`, from the precomputed end midpoints when
+    /// `[a, b]` is the first or last grid interval (the common case: runs end at α_min, α_max).
+    fn probe(&self, flow: &Flow, a: f64, b: f64) -> f64 {
+        let (lo, hi) = (a.min(b), a.max(b));
+        let n = self.points.len();
+        let cached = if lo == self.points[0].alpha && hi == self.points[1].alpha {
+            flow.residual(&self.end_mids[0])
+        } else if lo == self.points[n - 2].alpha && hi == self.points[n - 1].alpha {
+            flow.residual(&self.end_mids[1])
+        } else {
+            self.residual_at(flow, 0.5 * (lo + hi))
+        };
+        cached.unwrap_or(0.0)
     }
 
     /// Looks for roots near an extremum of σ R on `[lo, hi]`, where σ R > 0 at both ends.
     fn tangency(&self, flow: &Flow, sigma: f64, lo: f64, hi: f64, out: &mut Vec<Equilibrium>) {
         let g = |a: f64| sigma * self.residual_at(flow, a).unwrap_or(0.0);
-        let (x, gx) = brent_min(g, lo, hi, 1e-13, 0.0);
+        let (x, gx) = brent_min(g, lo, hi, 1e-10, 0.0);
         if gx < 0.0 {
             let (glo, ghi) = (g(lo), g(hi));
             let r1 = brent_root(g, lo, x, glo, gx, ALPHA_TOL);
@@ -239,6 +301,16 @@ impl<'k> Scan<'k> {
     }
 }
 
+/// Vertex value of the parabola through three points `(x, g)` with increasing `x` (convex
+/// when the middle value is the lowest).
+fn parabola_min([(x0, g0), (x1, g1), (x2, g2)]: [(f64, f64); 3]) -> f64 {
+    let d1 = (g1 - g0) / (x1 - x0);
+    let d2 = (g2 - g1) / (x2 - x1);
+    let a = (d2 - d1) / (x2 - x0);
+    let b = d1 + a * (x1 - x0);
+    if a > 0.0 { g1 - b * b / (4.0 * a) } else { g1 }
+}
+
 /// Stability of a simple root where the residual (over increasing α) leaves `r_left`:
 /// R decreasing in α is R increasing in β (dα/dβ < 0), which restores.
 fn stability(r_left: f64) -> Stability {
@@ -256,7 +328,7 @@ pub fn equilibria(kite: &PointKite, v_w: f64, v_ro: f64, pitch: f64) -> Result<V
     check_reel_speed("v_ro", v_ro)?;
     check_pitch("pitch", pitch)?;
     let mut out = Vec::with_capacity(2);
-    Scan::new(kite, pitch).solve(&kite.flow(v_w, v_ro), &mut Vec::new(), &mut out);
+    Scan::new(kite, pitch).solve(&kite.flow(v_w, v_ro), &mut out);
     Ok(out)
 }
 
@@ -281,9 +353,9 @@ pub fn min_wind_speed(kite: &PointKite, pitch: f64, v_ro: f64) -> Result<(f64, f
     check_reel_speed("v_ro", v_ro)?;
     check_pitch("pitch", pitch)?;
     let scan = Scan::new(kite, pitch);
-    let (mut samples, mut out) = (Vec::new(), Vec::new());
+    let mut out = Vec::new();
     let mut highest = |v: f64| {
-        scan.solve(&kite.flow(v, v_ro), &mut samples, &mut out);
+        scan.solve(&kite.flow(v, v_ro), &mut out);
         out.last().map(|e| e.elevation)
     };
     let steps = (MAX_WIND / MIN_WIND_SCAN_STEP).round() as usize;

@@ -48,11 +48,11 @@ fn check_size(rows: usize, cols: usize) -> Result<()> {
     Ok(())
 }
 
-/// Solves every cell; `cell(row, col, samples, out)` fills the roots of one cell.
+/// Solves every cell; `cell(row, col, out)` fills the roots of one cell.
 fn fill(
     rows: usize,
     cols: usize,
-    cell: impl Fn(usize, usize, &mut Vec<(f64, f64)>, &mut Vec<Equilibrium>) + Sync,
+    cell: impl Fn(usize, usize, &mut Vec<Equilibrium>) + Sync,
 ) -> EquilibriumMap {
     let mut elevation = vec![f64::NAN; rows * cols];
     let mut root_count = vec![0u8; rows * cols];
@@ -62,10 +62,10 @@ fn fill(
             .zip(root_count.par_chunks_mut(cols))
             .enumerate()
             .for_each_init(
-                || (Vec::new(), Vec::with_capacity(2)),
-                |(samples, out), (row, (elev_row, count_row))| {
+                || Vec::with_capacity(2),
+                |out, (row, (elev_row, count_row))| {
                     for col in 0..cols {
-                        cell(row, col, samples, out);
+                        cell(row, col, out);
                         count_row[col] = out.len().min(u8::MAX as usize) as u8;
                         if let Some(e) = out.last() {
                             elev_row[col] = e.elevation;
@@ -88,11 +88,9 @@ pub fn parking_map(kite: &PointKite, winds: &[f64], pitches: &[f64]) -> Result<E
     check_axis("pitch", pitches, check_pitch)?;
     check_size(winds.len(), pitches.len())?;
     let scans: Vec<Scan> = pitches.par_iter().map(|&p| Scan::new(kite, p)).collect();
-    Ok(fill(
-        winds.len(),
-        pitches.len(),
-        |row, col, samples, out| scans[col].solve(&kite.flow(winds[row], 0.0), samples, out),
-    ))
+    Ok(fill(winds.len(), pitches.len(), |row, col, out| {
+        scans[col].solve(&kite.flow(winds[row], 0.0), out)
+    }))
 }
 
 /// Reel map (figures 5, 6): rows `winds` v_w [m/s], columns `reel_speeds` v_ro [m/s], at
@@ -108,9 +106,7 @@ pub fn reel_map(
     check_pitch("pitch", pitch)?;
     check_size(winds.len(), reel_speeds.len())?;
     let scan = Scan::new(kite, pitch);
-    Ok(fill(
-        winds.len(),
-        reel_speeds.len(),
-        |row, col, samples, out| scan.solve(&kite.flow(winds[row], reel_speeds[col]), samples, out),
-    ))
+    Ok(fill(winds.len(), reel_speeds.len(), |row, col, out| {
+        scan.solve(&kite.flow(winds[row], reel_speeds[col]), out)
+    }))
 }

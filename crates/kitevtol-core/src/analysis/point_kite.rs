@@ -73,13 +73,16 @@ pub(crate) struct AlphaPoint {
 pub(crate) struct Flow {
     pub v_w: f64,
     pub v_ro: f64,
+    /// k = v_ro / v_w [-].
+    pub k: f64,
     /// ½ ρ S_k, for the dynamic pressure times the area [kg/m].
     pub half_rho_s: f64,
     /// m g [N].
     pub weight: f64,
-    /// Force scale of the normalised residual, F_ref = ½ ρ S_k (v_w + |v_ro|)² + m g [N]:
-    /// ‖v_a‖ ≤ v_w + |v_ro| and the coefficients are O(1), so |R| ≤ O(F_ref).
-    pub force_scale: f64,
+    /// Inverse force scale of the normalised residual, 1/F_ref [1/N], with F_ref =
+    /// ½ ρ S_k (v_w + |v_ro|)² + m g: ‖v_a‖ ≤ v_w + |v_ro| and the coefficients are O(1),
+    /// so |R| ≤ O(F_ref).
+    pub inv_force_scale: f64,
 }
 
 /// The geometry and forces of the balance at one α for one flow.
@@ -137,12 +140,14 @@ impl PointKite {
     pub(crate) fn flow(&self, v_w: f64, v_ro: f64) -> Flow {
         let half_rho_s = 0.5 * self.air_density * self.area;
         let weight = self.mass * self.gravity;
+        let force_scale = half_rho_s * (v_w + v_ro.abs()).powi(2) + weight;
         Flow {
             v_w,
             v_ro,
+            k: v_ro / v_w,
             half_rho_s,
             weight,
-            force_scale: half_rho_s * (v_w + v_ro.abs()).powi(2) + weight,
+            inv_force_scale: 1.0 / force_scale,
         }
     }
 }
@@ -153,7 +158,7 @@ impl Flow {
     /// the ground (β outside [0, π]). This is the hot loop of the maps: no transcendental call.
     #[inline]
     pub(crate) fn residual(&self, p: &AlphaPoint) -> Option<f64> {
-        let s = self.v_ro / self.v_w * p.sin_c;
+        let s = self.k * p.sin_c;
         if s.abs() >= 1.0 {
             return None;
         }
@@ -166,13 +171,13 @@ impl Flow {
         let cos_b = p.cos_c * cos_l + p.sin_c * s;
         let va2 = self.v_w * self.v_w + self.v_ro * self.v_ro - 2.0 * self.v_w * self.v_ro * cos_b;
         let qs = self.half_rho_s * va2;
-        Some((qs * (p.cd * p.sin_c - p.cl * p.cos_c) + self.weight * cos_b) / self.force_scale)
+        Some((qs * (p.cd * p.sin_c - p.cl * p.cos_c) + self.weight * cos_b) * self.inv_force_scale)
     }
 
     /// The full balance at `p` (elevation, λ_a, tension), where [`Flow::residual`] is defined.
     pub(crate) fn balance(&self, p: &AlphaPoint) -> Option<Balance> {
         let residual = self.residual(p)?;
-        let lambda = (self.v_ro / self.v_w * p.sin_c).asin();
+        let lambda = (self.k * p.sin_c).asin();
         let elevation = p.c - lambda;
         let (sin_b, cos_b) = elevation.sin_cos();
         let va2 = self.v_w * self.v_w + self.v_ro * self.v_ro - 2.0 * self.v_w * self.v_ro * cos_b;

@@ -280,3 +280,4 @@ fn bad_inputs_name_the_argument() {
         Err(Error::NoSolution(_))
     ));
 }
+

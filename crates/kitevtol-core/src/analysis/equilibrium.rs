@@ -10,7 +10,7 @@
 //!    not blowing downwind, kite below ground) the end of the feasible run is located by
 //!    bisection and added as a sample;
 //! 2. every sign change between neighbouring samples is refined by Brent's method to
-//!    `|α − α*| ≲ 1e-15`, i.e. a normalised residual of order 1e-15;
+//!    `|α − α*| ≲ 1e-13` rad, i.e. a normalised residual below ~1e-13;
 //! 3. **tangencies**: where the residual comes close to zero without a sign change on the
 //!    samples (a local minimum of |R| in the interior of a run whose parabola through the three
 //!    samples dips below a quarter of the middle value, or at a run end where the midpoint of
@@ -43,7 +43,7 @@ const SCREEN: f64 = 0.25;
 /// Bisection steps that locate the end of a feasible run (0.5° / 2⁴⁰ ≈ 1e-14 rad).
 const BOUNDARY_BISECTIONS: usize = 40;
 /// Absolute tolerance of the α refinement [rad].
-const ALPHA_TOL: f64 = 1e-15;
+const ALPHA_TOL: f64 = 1e-13;
 
 /// Static stability of an equilibrium in elevation: the tangential force restores (stable),
 /// repels (unstable) or vanishes to first order (marginal: a double root, at a tangency).
@@ -140,8 +140,37 @@ impl<'k> Scan<'k> {
         }
     }
 
+    /// The α-dependent part of the balance at any `alpha`: sin c and cos c by the angle
+    /// difference from the nearest grid sample, δ = α − α_i with |δ| ≤ half a step (≤ 0.0044
+    /// rad), whose sine and cosine Taylor polynomials to δ⁷ and δ⁶ are exact to rounding (next
+    /// terms < 1e-20); this spares a `sin_cos` per solver iteration. C_L, C_D from the polar.
+    fn point(&self, alpha: f64) -> AlphaPoint {
+        let n = self.points.len();
+        let h = (self.kite.alpha_max - self.kite.alpha_min) / (n - 1) as f64;
+        let i = ((alpha - self.kite.alpha_min) / h)
+            .round()
+            .clamp(0.0, (n - 1) as f64) as usize;
+        let grid = &self.points[i];
+        let d = alpha - grid.alpha;
+        if d.abs() > h {
+            return self.kite.alpha_point(self.pitch, alpha);
+        }
+        let d2 = d * d;
+        let sin_d = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
+        let cos_d = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0));
+        // c = c_i − δ.
+        AlphaPoint {
+            alpha,
+            c: grid.c - d,
+            sin_c: grid.sin_c * cos_d - grid.cos_c * sin_d,
+            cos_c: grid.cos_c * cos_d + grid.sin_c * sin_d,
+            cl: self.kite.polar.cl(alpha),
+            cd: self.kite.polar.cd(alpha),
+        }
+    }
+
     fn residual_at(&self, flow: &Flow, alpha: f64) -> Option<f64> {
-        flow.residual(&self.kite.alpha_point(self.pitch, alpha))
+        flow.residual(&self.point(alpha))
     }
 
     /// All equilibria of `flow` (validated speeds), sorted by elevation, written to `out`.
@@ -169,7 +198,9 @@ impl<'k> Scan<'k> {
             prev = Some((p.alpha, r.is_some()));
         }
         self.finish(flow, &mut run, out);
-        out.sort_by(|a, b| a.elevation.total_cmp(&b.elevation));
+        if out.len() > 1 {
+            out.sort_unstable_by(|a, b| a.elevation.total_cmp(&b.elevation));
+        }
     }
 
     /// The feasible end `(α, r)` of a run between grid samples `a_prev` and `a`, by bisection.
@@ -190,9 +221,29 @@ impl<'k> Scan<'k> {
         self.residual_at(flow, ok).map(|r| (ok, r))
     }
 
-    /// Adds the next sample `s` of a run: exact zeros, sign changes against the previous
-    /// sample, and interior minima of |R| without a sign change (screened by a parabola).
+    /// Adds the next sample `s` of a run. The common case (no zero, no sign change, no local
+    /// minimum of |R|) is this inlined test; everything else goes to [`Scan::events`].
+    #[inline(always)]
     fn feed(&self, flow: &Flow, run: &mut Run, s: Sample, out: &mut Vec<Equilibrium>) {
+        let r = s.1;
+        let [w0, w1] = run.prev;
+        let event = r == 0.0
+            || (run.len >= 1 && w1.1 * r < 0.0)
+            || (run.len >= 2 && w1.1.abs() < w0.1.abs() && w1.1.abs() <= r.abs());
+        if event {
+            self.events(flow, run, s, out);
+        }
+        if run.len < 2 {
+            run.first[run.len] = s;
+        }
+        run.prev = [w1, s];
+        run.len += 1;
+    }
+
+    /// Exact zeros, sign changes against the previous sample, and interior minima of |R|
+    /// without a sign change (screened by a parabola), at the new sample `s` of a run.
+    #[inline(never)]
+    fn events(&self, flow: &Flow, run: &Run, s: Sample, out: &mut Vec<Equilibrium>) {
         let (a, r) = s;
         if r == 0.0 {
             self.push(flow, a, Stability::Marginal, out);
@@ -218,11 +269,6 @@ impl<'k> Scan<'k> {
                 }
             }
         }
-        if run.len < 2 {
-            run.first[run.len] = s;
-        }
-        run.prev = [run.prev[1], s];
-        run.len += 1;
     }
 
     /// Closes a run: a dip inside either end interval, seen by its midpoint.
@@ -285,7 +331,7 @@ impl<'k> Scan<'k> {
 
     /// Records the root at `alpha` if its geometry exists and the tether pulls.
     fn push(&self, flow: &Flow, alpha: f64, stability: Stability, out: &mut Vec<Equilibrium>) {
-        let p = self.kite.alpha_point(self.pitch, alpha);
+        let p = self.point(alpha);
         if let Some(b) = flow.balance(&p)
             && b.tension > 0.0
         {

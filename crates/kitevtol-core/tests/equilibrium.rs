@@ -66,7 +66,7 @@ fn every_root_satisfies_the_direct_balance() {
                 for e in equilibria(&k, v_w, v_ro, pitch).unwrap() {
                     let (r, alpha, t) = direct(&k, v_w, v_ro, pitch, e.elevation);
                     // Residual = tangential force / F_ref (F_ref = ½ρS(v_w+|v_ro|)² + mg):
-                    // the brief asks 1e-9; Brent reaches ~1e-15 on simple roots and the
+                    // the brief asks 1e-9; Brent (α to 1e-13 rad) reaches ~1e-13 or better, the
                     // tangency test accepts ≤ 1e-12 for double roots.
                     assert!(r.abs() < 1e-9, "R/F = {r} at {v_w} {v_ro} {pitch_deg}");
                     // The closed-form β(α) agrees with the atan2 route to rounding.
@@ -281,3 +281,33 @@ fn bad_inputs_name_the_argument() {
     ));
 }
 
+
+#[test]
+fn drag_factor_default_is_the_published_tables() {
+    // The paper uses "the same values as in [11]": the published tables (reference/kps4.md
+    // §2), i.e. drag factor 1.0. KiteModels.jl's code multiplies C_D by 0.93; with that the
+    // quoted elevations rise by 0.6-0.9° and stay within about a degree of the paper too, so
+    // the paper's numbers cannot decide between them and the published tables are kept.
+    let cfg = SystemConfig::default();
+    assert_eq!(cfg.kite.polar.drag_factor, 1.0);
+    let mut low_drag = cfg.clone();
+    low_drag.kite.polar.drag_factor = 0.93;
+    let (k1, k093) = (kite(), PointKite::new(&low_drag).unwrap());
+    let top = |k: &PointKite, v_w: f64, v_ro: f64, pitch_deg: f64| {
+        let e = equilibria(k, v_w, v_ro, f64::to_radians(pitch_deg)).unwrap();
+        e.last().unwrap().elevation.to_degrees()
+    };
+    for (v_w, v_ro, pitch, ours_1, ours_093) in [
+        (8.0, 0.0, 0.0, 72.38, 73.23),
+        (8.0, 0.5, 0.0, 67.02, 67.97),
+        (11.0, 0.0, 0.0, 75.61, 76.28),
+        (15.0, 0.0, 0.0, 76.97, 77.60),
+        (8.0, -2.0, -7.5, 89.18, 90.06),
+    ] {
+        // 0.01°: the two-decimal rounding of the values quoted above (and in the README).
+        assert!((top(&k1, v_w, v_ro, pitch) - ours_1).abs() < 0.01);
+        assert!((top(&k093, v_w, v_ro, pitch) - ours_093).abs() < 0.01);
+    }
+    let (v, _) = min_wind_speed(&k093, 0.0, 0.0).unwrap();
+    assert!((v - 6.1703).abs() < 1e-3, "{v}");
+}

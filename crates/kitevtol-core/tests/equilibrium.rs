@@ -281,7 +281,6 @@ fn bad_inputs_name_the_argument() {
     ));
 }
 
-
 #[test]
 fn drag_factor_default_is_the_published_tables() {
     // The paper uses "the same values as in [11]": the published tables (reference/kps4.md

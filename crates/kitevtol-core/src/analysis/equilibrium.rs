@@ -18,14 +18,15 @@
 //!    extremum between the neighbouring samples. If it crosses zero, the two roots on either side
 //!    are refined as in 2; if its |R|/F_ref is at most [`DOUBLE_ROOT_TOL`] it is reported once,
 //!    as a double root with [`Stability::Marginal`] (this is what happens at the minimum wind
-//!    speed); otherwise there is no root. A pair of roots closer than one scan step to the end
-//!    of a run whose midpoint probe does not dip can be missed; no other pair can.
+//!    speed); otherwise there is no root. A root pair can be missed only if both roots lie
+//!    within one scan step and the samples give no hint of them: inside an end interval whose
+//!    midpoint does not dip, or where the parabola screen misjudges the dip by more than 75 %.
 //!
 //! A root counts only if the tether pulls (T > 0). Roots are sorted by elevation.
 
 use super::point_kite::{AlphaPoint, Flow, PointKite};
 use super::roots::{brent_min, brent_root};
-use crate::error::{Error, Result, check_positive, check_range};
+use crate::error::{Result, check_positive, check_range};
 use std::f64::consts::FRAC_PI_2;
 
 /// Largest scan step in α [deg].
@@ -383,45 +384,22 @@ pub fn parking_equilibria(kite: &PointKite, v_w: f64, pitch: f64) -> Result<Vec<
     equilibria(kite, v_w, 0.0, pitch)
 }
 
-/// Wind-speed step of the search for the first feasible wind [m/s].
-const MIN_WIND_SCAN_STEP: f64 = 0.25;
-/// Width of the final bisection bracket [m/s].
-const MIN_WIND_TOL: f64 = 1e-6;
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::SystemConfig;
 
-/// The lowest wind speed with a feasible equilibrium at `pitch` [rad] and `v_ro` [m/s], and
-/// the elevation of its (highest, at the limit double) root: `(v_w [m/s], β [rad])`.
-///
-/// Scans v_w upwards in steps of 0.25 m/s from 0.25 m/s to [`MAX_WIND`] for the first
-/// feasible speed, then bisects on feasibility to 1e-6 m/s; β is taken at the feasible end.
-/// A feasible window narrower than the scan step below the first one found would be missed.
-/// [`Error::NoSolution`] when nothing up to [`MAX_WIND`] is feasible.
-pub fn min_wind_speed(kite: &PointKite, pitch: f64, v_ro: f64) -> Result<(f64, f64)> {
-    check_reel_speed("v_ro", v_ro)?;
-    check_pitch("pitch", pitch)?;
-    let scan = Scan::new(kite, pitch);
-    let mut out = Vec::new();
-    let mut highest = |v: f64| {
-        scan.solve(&kite.flow(v, v_ro), &mut out);
-        out.last().map(|e| e.elevation)
-    };
-    let steps = (MAX_WIND / MIN_WIND_SCAN_STEP).round() as usize;
-    let first = (1..=steps)
-        .map(|i| i as f64 * MIN_WIND_SCAN_STEP)
-        .find(|&v| highest(v).is_some())
-        .ok_or_else(|| {
-            Error::NoSolution(format!(
-                "no feasible equilibrium for v_w up to {MAX_WIND} m/s at pitch {pitch} rad, v_ro {v_ro} m/s"
-            ))
-        })?;
-    let (mut lo, mut hi) = (first - MIN_WIND_SCAN_STEP, first);
-    while hi - lo > MIN_WIND_TOL {
-        let mid = 0.5 * (lo + hi);
-        if mid > 0.0 && highest(mid).is_some() {
-            hi = mid
-        } else {
-            lo = mid
+    #[test]
+    fn grid_angle_difference_matches_direct_sin_cos() {
+        let kite = PointKite::new(&SystemConfig::default()).unwrap();
+        let scan = Scan::new(&kite, -0.3);
+        for i in 0..=1000 {
+            let alpha = kite.alpha_min + (kite.alpha_max - kite.alpha_min) * i as f64 / 1000.0;
+            let (fast, direct) = (scan.point(alpha), kite.alpha_point(-0.3, alpha));
+            // A few ulp: the Taylor terms dropped are < 1e-20, the rest is rounding.
+            assert!((fast.sin_c - direct.sin_c).abs() < 4e-16, "{alpha}");
+            assert!((fast.cos_c - direct.cos_c).abs() < 4e-16, "{alpha}");
+            assert!((fast.c - direct.c).abs() < 4e-16);
         }
     }
-    let beta = highest(hi).ok_or_else(|| Error::NoSolution("lost the feasible bracket".into()))?;
-    Ok((hi, beta))
 }

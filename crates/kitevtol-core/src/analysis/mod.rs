@@ -2,10 +2,12 @@
 
 pub mod equilibrium;
 pub mod maps;
+pub mod min_wind;
 pub mod point_kite;
 mod roots;
 pub mod sizing;
 
-pub use equilibrium::{Equilibrium, Stability, equilibria, min_wind_speed, parking_equilibria};
+pub use equilibrium::{Equilibrium, Stability, equilibria, parking_equilibria};
 pub use maps::{EquilibriumMap, parking_map, reel_map};
+pub use min_wind::min_wind_speed;
 pub use point_kite::PointKite;

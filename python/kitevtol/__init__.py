@@ -8,7 +8,7 @@ throughout the API.
 
 from __future__ import annotations
 
-from . import _core, model, wind
+from . import _core, analysis, model, wind
 from .config import (
     DroneConfig,
     EnvironmentConfig,

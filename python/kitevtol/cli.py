@@ -24,6 +24,65 @@ def config_cmd(source: str | None) -> None:
     cfg = SystemConfig.from_toml(source) if source else SystemConfig.default()
     click.echo(_core.config_to_toml(cfg.to_json()), nl=False)
 
+_FIGURES = {
+    "fig4_parking_map": ("figure4", "analysis"),
+    "fig5_reel_map_pitch0": ("figure5", "analysis"),
+    "fig6_reel_map_pitch-7.5": ("figure6", "analysis"),
+    "fig7_shear_profiles": ("shear_profiles", "wind"),
+    "fig9_release_altitude": ("release_altitude_map", "wind"),
+}
+
+
+@cli.command("analyze")
+@click.option("--out", "out_dir", type=click.Path(file_okay=False), default="results", show_default=True, help="Folder for the figures.")
+@click.option("--json", "as_json", is_flag=True, help="Print the summary as JSON instead of text.")
+@click.option("--config", "config_path", type=click.Path(exists=True, dir_okay=False), help="System configuration (TOML).")
+@click.option("--no-figures", is_flag=True, help="Skip the figures (summary only).")
+def analyze_cmd(out_dir: str, as_json: bool, config_path: str | None, no_figures: bool) -> None:
+    """Steady-state analysis: the paper's figures 4-7 and 9, and a summary of our numbers beside
+    the paper's (equilibria, drone sizing, release altitudes, launch decisions)."""
+    import dataclasses
+    import json
+    import math
+    import pathlib
+
+    from . import report
+
+    cfg = SystemConfig.from_toml(config_path) if config_path else SystemConfig.default()
+    summary = report.summary(cfg)
+    written = []
+    if not no_figures:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        from . import plot
+
+        folder = pathlib.Path(out_dir)
+        folder.mkdir(parents=True, exist_ok=True)
+        with click.progressbar(list(_FIGURES.items()), label="figures", file=sys.stderr) as items:
+            for name, (func, _) in items:
+                fig = getattr(plot, func)(cfg)
+                path = folder / f"{name}.png"
+                fig.savefig(path, dpi=120, bbox_inches="tight")
+                written.append(str(path))
+                import matplotlib.pyplot as plt
+
+                plt.close(fig)
+    if as_json:
+        clean = lambda v: None if isinstance(v, float) and not math.isfinite(v) else v  # noqa: E731
+        data = {
+            "comparison": [{k: clean(v) for k, v in dataclasses.asdict(r).items()} for r in summary.rows],
+            "drone": {k: clean(v) for k, v in dataclasses.asdict(summary.drone).items()},
+            "decisions": {f"{w:g}": {k: clean(v) for k, v in dataclasses.asdict(d).items()} for w, d in summary.decisions.items()},
+            "figures": written,
+        }
+        click.echo(json.dumps(data, indent=2))
+    else:
+        click.echo(report.format_summary(summary))
+        for path in written:
+            click.echo(f"wrote {path}")
+
+
 def main() -> None:
     """Entry point: runs the command group, turning kitevtol errors into a one-line message."""
     try:

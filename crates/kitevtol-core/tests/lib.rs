@@ -1,3 +1,4 @@
-//! Integration tests of kitevtol-core (one binary, one module per area).
+//! Integration tests of kitevtol-core: one binary made of modules, one per area.
 
+mod equilibrium;
 mod plant;

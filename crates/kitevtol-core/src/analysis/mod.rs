@@ -1,3 +1,15 @@
 //! The paper's steady-state analysis (section II): equilibria, drone sizing, the launch decision.
 
+pub mod decision;
+pub mod equilibrium;
+pub mod maps;
+pub mod min_wind;
+pub mod point_kite;
+mod roots;
 pub mod sizing;
+
+pub use decision::{LaunchDecision, LaunchMode, landing_reel_speed, launch_decision};
+pub use equilibrium::{Equilibrium, Stability, equilibria, parking_equilibria};
+pub use maps::{EquilibriumMap, parking_map, reel_map};
+pub use min_wind::min_wind_speed;
+pub use point_kite::PointKite;

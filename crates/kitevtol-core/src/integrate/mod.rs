@@ -1,4 +1,26 @@
 //! ODE integrators behind one trait, for the plant and for test problems with known answers.
+//!
+//! Methods (chosen by [`IntegratorOptions::method`]): Dormand-Prince 5(4) and Bogacki-Shampine
+//! 3(2) (explicit, adaptive, dense output) and ROS34PW2 (linearly implicit Rosenbrock-W, for
+//! stiff problems). One [`Integrator`] drives any of them: [`Integrator::advance_to`] for a
+//! control loop with inputs held between samples, [`integrate`] for output on a fixed grid,
+//! both with [`Events`] located on the dense output.
+
+mod driver;
+mod events;
+mod explicit;
+mod lu;
+mod options;
+mod rosenbrock;
+mod step_control;
+mod stepper;
+pub mod tableau;
+pub mod test_problems;
+
+pub use driver::{Integrator, Solution, Stop, integrate};
+pub use events::{Direction, Event, EventHit, Events};
+pub use options::{IntegratorOptions, Method};
+pub use stepper::Stats;
 
 /// A first-order system ẋ = f(t, x) of fixed dimension.
 ///
@@ -9,4 +31,40 @@ pub trait OdeSystem {
     fn dim(&self) -> usize;
     /// Writes ẋ = f(t, x) into `dx` (`x.len() == dx.len() == self.dim()`).
     fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]);
+
+    /// Writes the Jacobian ∂f/∂x at (t, x) into `jac`, row-major (`jac[i·n + j] = ∂f_i/∂x_j`,
+    /// n = `dim()`), given `fx = f(t, x)`; `scratch` holds 2n numbers. Returns the number of
+    /// `rhs` calls made. The default is forward differences (n calls); override it with an
+    /// analytic Jacobian when you have one (the stiff integrator only needs an approximation).
+    fn jacobian(&self, t: f64, x: &[f64], fx: &[f64], jac: &mut [f64], scratch: &mut [f64]) -> u64 {
+        forward_difference_jacobian(self, t, x, fx, jac, scratch)
+    }
+}
+
+/// Forward-difference Jacobian, column j perturbed by δ_j = √(ε·max(10⁻⁵, |x_j|)) as in
+/// Hairer and Wanner's RADAU5. Layout and arguments as [`OdeSystem::jacobian`].
+pub fn forward_difference_jacobian<S: OdeSystem + ?Sized>(
+    sys: &S,
+    t: f64,
+    x: &[f64],
+    fx: &[f64],
+    jac: &mut [f64],
+    scratch: &mut [f64],
+) -> u64 {
+    let n = x.len();
+    let (xp, fp) = scratch.split_at_mut(n);
+    let fp = &mut fp[..n];
+    xp.copy_from_slice(x);
+    for j in 0..n {
+        let delta = (f64::EPSILON * x[j].abs().max(1e-5)).sqrt();
+        let xj = x[j];
+        xp[j] = xj + delta;
+        let d = xp[j] - xj;
+        sys.rhs(t, xp, fp);
+        xp[j] = xj;
+        for i in 0..n {
+            jac[i * n + j] = (fp[i] - fx[i]) / d;
+        }
+    }
+    n as u64
 }

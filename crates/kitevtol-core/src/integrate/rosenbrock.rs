@@ -1,0 +1,311 @@
+//! Linearly implicit Rosenbrock-W integrator for stiff systems (ROS34PW2).
+//!
+//! Per step: s right-hand sides and s solves with one LU of (I/(γh) − W), no Newton iteration.
+//! Because a W-method keeps its order for any W, the Jacobian W is reused over many steps and
+//! the LU is reused while h is unchanged (the step is not grown by less than [`KEEP_H`]).
+//! W is refreshed after a rejected step, after `jacobian_max_age` accepted steps and after a
+//! reset of the state (not when only the inputs change: that costs one RHS call).
+//! Dense output: cubic Hermite through (x_n, f_n) and (x_{n+1}, f_{n+1}), where f_{n+1} is the first stage of the next step.
+
+use super::OdeSystem;
+use super::lu::DenseLu;
+use super::options::IntegratorOptions;
+use super::step_control::{error_norm, initial_step};
+use super::stepper::Common;
+use super::tableau::RosenbrockTableau;
+use crate::error::{Error, Result};
+
+/// Relative mismatch of h up to which the LU factorisation is reused. A mismatch ε only shifts
+/// W by ε/(γh)·I (the order is kept), but measured on the stiff chain a 20 % window doubled
+/// the steps through rejections: keep it at rounding level.
+pub const LU_REUSE: f64 = 1e-6;
+
+/// The controller's proposal is ignored (h kept, LU reused) when it would grow the step by a
+/// factor in [1, KEEP_H] (as RADAU5 does, Hairer and Wanner II, IV.8).
+pub const KEEP_H: f64 = 1.2;
+
+/// Number of stages of the implemented method.
+const S: usize = 4;
+
+/// The stiff integrator; all work arrays are allocated once here.
+#[derive(Debug, Clone)]
+pub(crate) struct RosenbrockW {
+    tab: &'static RosenbrockTableau<S>,
+    pub c: Common,
+    /// Stage times α_i = Σ_j a_ij.
+    alpha: [f64; S],
+    /// Transformed coefficients (Hairer and Wanner II, IV.7): ã = A Γ⁻¹, c̃ = diag(1/γ) − Γ⁻¹,
+    /// m = b Γ⁻¹, m_err = (b − b̂) Γ⁻¹, acting on u_i = Σ_{j≤i} γ_ij k_j.
+    at: [[f64; S]; S],
+    ct: [[f64; S]; S],
+    m: [f64; S],
+    m_err: [f64; S],
+    jac: Vec<f64>,
+    /// Accepted steps since the Jacobian was computed; `None` = no valid Jacobian.
+    jac_age: Option<u32>,
+    jac_max_age: u32,
+    lu: DenseLu,
+    /// The step the LU was built for; 0 = no valid LU.
+    lu_h: f64,
+    u: Vec<f64>,
+    xs: Vec<f64>,
+    fs: Vec<f64>,
+    x_new: Vec<f64>,
+    err: Vec<f64>,
+    /// f(t, x) and f(t_prev, x_prev).
+    fx: Vec<f64>,
+    f_prev: Vec<f64>,
+    fx_valid: bool,
+    h_last: f64,
+}
+
+/// Inverse of a lower triangular matrix with nonzero diagonal.
+#[allow(clippy::needless_range_loop)]
+fn lower_inverse(l: &[[f64; S]; S]) -> [[f64; S]; S] {
+    let mut inv = [[0.0; S]; S];
+    for i in 0..S {
+        inv[i][i] = 1.0 / l[i][i];
+        for j in 0..i {
+            let s: f64 = (j..i).map(|k| l[i][k] * inv[k][j]).sum();
+            inv[i][j] = -s / l[i][i];
+        }
+    }
+    inv
+}
+
+impl RosenbrockW {
+    pub fn new(tab: &'static RosenbrockTableau<S>, n: usize, o: &IntegratorOptions) -> Self {
+        let mut gamma = tab.g;
+        for (i, row) in gamma.iter_mut().enumerate() {
+            row[i] = tab.gamma;
+        }
+        let gi = lower_inverse(&gamma);
+        let mut at = [[0.0; S]; S];
+        let mut ct = [[0.0; S]; S];
+        let (mut m, mut m_err) = ([0.0; S], [0.0; S]);
+        for i in 0..S {
+            for j in 0..S {
+                at[i][j] = (0..S).map(|k| tab.a[i][k] * gi[k][j]).sum();
+                if j < i {
+                    ct[i][j] = -gi[i][j];
+                }
+            }
+            m[i] = (0..S).map(|k| tab.b[k] * gi[k][i]).sum();
+            m_err[i] = (0..S).map(|k| (tab.b[k] - tab.b_hat[k]) * gi[k][i]).sum();
+        }
+        let alpha = std::array::from_fn(|i| tab.a[i].iter().sum());
+        RosenbrockW {
+            tab,
+            c: Common::new(n, o, tab.order_err),
+            alpha,
+            at,
+            ct,
+            m,
+            m_err,
+            jac: vec![0.0; n * n],
+            jac_age: None,
+            jac_max_age: o.jacobian_max_age,
+            lu: DenseLu::new(n),
+            lu_h: 0.0,
+            u: vec![0.0; S * n],
+            xs: vec![0.0; n],
+            fs: vec![0.0; n],
+            x_new: vec![0.0; n],
+            err: vec![0.0; n],
+            fx: vec![0.0; n],
+            f_prev: vec![0.0; n],
+            fx_valid: false,
+            h_last: 0.0,
+        }
+    }
+
+    /// Forgets f(t, x) and the controller history (the inputs changed); the Jacobian and its
+    /// LU are kept (a W-method needs only an approximation), so this costs one RHS call.
+    pub fn invalidate(&mut self) {
+        self.fx_valid = false;
+        self.c.ctrl.reset();
+    }
+
+    /// Also forgets the Jacobian (the state jumped or the model switched).
+    pub fn forget_jacobian(&mut self) {
+        self.invalidate();
+        self.jac_age = None;
+        self.lu_h = 0.0;
+    }
+
+    fn refresh_jacobian<Sy: OdeSystem + ?Sized>(&mut self, sys: &Sy) {
+        let calls = sys.jacobian(
+            self.c.t,
+            &self.c.x,
+            &self.fx,
+            &mut self.jac,
+            &mut self.c.scratch,
+        );
+        self.c.stats.rhs_calls += calls;
+        self.c.stats.jacobians += 1;
+        self.jac_age = Some(0);
+        self.lu_h = 0.0;
+    }
+
+    /// Builds and factors I/(γh) − W. Errors when it is singular.
+    fn factor(&mut self, h: f64) -> Result<()> {
+        let n = self.c.x.len();
+        let d = 1.0 / (self.tab.gamma * h);
+        let a = self.lu.matrix_mut();
+        for (dst, src) in a.iter_mut().zip(&self.jac) {
+            *dst = -src;
+        }
+        for i in 0..n {
+            a[i * n + i] += d;
+        }
+        self.c.stats.factorizations += 1;
+        if self.lu.factor() {
+            self.lu_h = h;
+            Ok(())
+        } else {
+            Err(Error::Simulation {
+                t: self.c.t,
+                reason: format!(
+                    "{}: I/(γh) − J is singular or not finite at h = {h:.3e} s",
+                    self.tab.name
+                ),
+            })
+        }
+    }
+
+    /// Takes one accepted step towards `t_stop` (> t), never beyond it.
+    pub fn step<Sy: OdeSystem + ?Sized>(&mut self, sys: &Sy, t_stop: f64) -> Result<()> {
+        let n = self.c.x.len();
+        if !self.fx_valid {
+            sys.rhs(self.c.t, &self.c.x, &mut self.fx);
+            self.c.stats.rhs_calls += 1;
+            self.fx_valid = true;
+        }
+        if self.c.h == 0.0 {
+            self.c.h = if self.c.h_init > 0.0 {
+                self.c.h_init
+            } else {
+                self.c.stats.rhs_calls += 1;
+                let (x, f) = (&self.c.x, &self.fx);
+                let (o, r, a, hm) = (self.tab.order, self.c.rtol, self.c.atol, self.c.h_max);
+                initial_step(sys, self.c.t, x, f, o, r, a, hm, &mut self.c.scratch)
+            };
+        }
+        if self.jac_age.is_none_or(|age| age >= self.jac_max_age) {
+            self.refresh_jacobian(sys);
+        }
+        loop {
+            let (h, lands) = self.c.step_size(t_stop, self.tab.name)?;
+            if self.lu_h == 0.0 || (h / self.lu_h - 1.0).abs() > LU_REUSE {
+                self.factor(h)?;
+            }
+            let t = self.c.t;
+            for i in 0..S {
+                if i == 0 {
+                    self.fs.copy_from_slice(&self.fx);
+                } else {
+                    self.xs.copy_from_slice(&self.c.x);
+                    for j in 0..i {
+                        let a = self.at[i][j];
+                        if a != 0.0 {
+                            for (x, u) in self.xs.iter_mut().zip(&self.u[j * n..(j + 1) * n]) {
+                                *x += a * u;
+                            }
+                        }
+                    }
+                    sys.rhs(t + self.alpha[i] * h, &self.xs, &mut self.fs);
+                }
+                for j in 0..i {
+                    let c = self.ct[i][j] / h;
+                    for (f, u) in self.fs.iter_mut().zip(&self.u[j * n..(j + 1) * n]) {
+                        *f += c * u;
+                    }
+                }
+                self.lu.solve(&mut self.fs);
+                self.u[i * n..(i + 1) * n].copy_from_slice(&self.fs);
+            }
+            self.c.stats.rhs_calls += (S - 1) as u64;
+            self.x_new.copy_from_slice(&self.c.x);
+            self.err.fill(0.0);
+            for i in 0..S {
+                let ui = &self.u[i * n..(i + 1) * n];
+                let (m, me) = (self.m[i], self.m_err[i]);
+                for ((x, e), u) in self.x_new.iter_mut().zip(self.err.iter_mut()).zip(ui) {
+                    *x += m * u;
+                    *e += me * u;
+                }
+            }
+            let finite = self.x_new.iter().all(|v| v.is_finite());
+            if self.c.fixed_step > 0.0 {
+                if !finite {
+                    return Err(Error::Simulation {
+                        t,
+                        reason: format!(
+                            "{}: state not finite with fixed step {h:.3e} s",
+                            self.tab.name
+                        ),
+                    });
+                }
+                self.finish(sys, h, lands, t_stop, 1.0);
+                return Ok(());
+            }
+            let errn = if finite {
+                error_norm(&self.err, &self.c.x, &self.x_new, self.c.rtol, self.c.atol)
+            } else {
+                f64::NAN
+            };
+            let (ok, fac) = self.c.ctrl.factor(errn);
+            if ok {
+                self.finish(sys, h, lands, t_stop, fac);
+                return Ok(());
+            }
+            self.c.non_finite = !finite;
+            self.c.h = h * fac;
+            self.c.stats.rejected += 1;
+            if self.jac_age != Some(0) {
+                self.refresh_jacobian(sys);
+            }
+        }
+    }
+
+    fn finish<Sy: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &Sy,
+        h: f64,
+        lands: bool,
+        t_stop: f64,
+        fac: f64,
+    ) {
+        self.c.accept(h, lands, t_stop, &mut self.x_new);
+        self.h_last = h;
+        let keep = self.lu_h == h && (1.0..=KEEP_H).contains(&fac);
+        self.c.h = if keep { h } else { h * fac };
+        std::mem::swap(&mut self.fx, &mut self.f_prev);
+        sys.rhs(self.c.t, &self.c.x, &mut self.fx);
+        self.c.stats.rhs_calls += 1;
+        self.jac_age = self.jac_age.map(|a| a + 1);
+    }
+
+    /// The dense-output state at t in the last accepted step [t_prev, t].
+    pub fn interpolate(&self, t: f64, out: &mut [f64]) {
+        if self.c.t == self.c.t_prev || self.h_last == 0.0 {
+            out.copy_from_slice(&self.c.x);
+            return;
+        }
+        let h = self.h_last;
+        let s = (t - self.c.t_prev) / h;
+        let h00 = (1.0 + 2.0 * s) * (1.0 - s) * (1.0 - s);
+        let h10 = s * (1.0 - s) * (1.0 - s) * h;
+        let h01 = s * s * (3.0 - 2.0 * s);
+        let h11 = s * s * (s - 1.0) * h;
+        let ends = self
+            .c
+            .x_prev
+            .iter()
+            .zip(&self.f_prev)
+            .zip(self.c.x.iter().zip(&self.fx));
+        for (o, ((x0, f0), (x1, f1))) in out.iter_mut().zip(ends) {
+            *o = h00 * x0 + h10 * f0 + h01 * x1 + h11 * f1;
+        }
+    }
+}

@@ -1,0 +1,136 @@
+//! The stiff spring chain (fast modes ≈ 2e4 rad/s, slow mode ≈ 1 rad/s) against its modal
+//! solution, step counts of the explicit and the stiff method, and energy conservation.
+
+use super::run;
+use kitevtol_core::integrate::test_problems::{SpringChain, Tether3d};
+use kitevtol_core::integrate::{IntegratorOptions, Method};
+use nalgebra::{DMatrix, DVector, SymmetricEigen};
+
+/// Exact state of the undamped chain at t from x0, by modal decomposition of
+/// M^{-1/2} K M^{-1/2} (independent of the integrators).
+fn modal_solution(c: &SpringChain, x0: &[f64], t: f64) -> Vec<f64> {
+    let d = c.n + 1;
+    let m = c.masses();
+    let k = c.stiffness();
+    let a = DMatrix::from_fn(d, d, |i, j| k[i * d + j] / (m[i] * m[j]).sqrt());
+    let eig = SymmetricEigen::new(a);
+    let y0 = DVector::from_fn(d, |i, _| m[i].sqrt() * x0[i]);
+    let w0 = DVector::from_fn(d, |i, _| m[i].sqrt() * x0[d + i]);
+    let (a0, b0) = (
+        eig.eigenvectors.transpose() * y0,
+        eig.eigenvectors.transpose() * w0,
+    );
+    let mut modes_q = DVector::zeros(d);
+    let mut modes_v = DVector::zeros(d);
+    for i in 0..d {
+        let w = eig.eigenvalues[i].max(0.0).sqrt();
+        let (s, co) = (w * t).sin_cos();
+        modes_q[i] = a0[i] * co + b0[i] / w * s;
+        modes_v[i] = -a0[i] * w * s + b0[i] * co;
+    }
+    let (q, v) = (&eig.eigenvectors * modes_q, &eig.eigenvectors * modes_v);
+    (0..d)
+        .map(|i| q[i] / m[i].sqrt())
+        .chain((0..d).map(|i| v[i] / m[i].sqrt()))
+        .collect()
+}
+
+/// From the slow-mode start (0.1 m, chain unstretched) over 10 s: ROS34PW2 at rtol = atol =
+/// 1e-6 matches the modal solution of the body to 1e-5 m (1e-4 of the amplitude over 1.6
+/// periods) in far fewer steps than DOPRI5, whose step is bounded by stability (h·ω_max ≲ 3.3),
+/// not accuracy. atol matters: the start excites fast modes with velocity amplitudes ~1e-5 m/s;
+/// with atol below that (1e-8) the stiff method resolves them and needs ~25× more steps.
+#[test]
+fn stiff_method_matches_modal_solution_in_far_fewer_steps() {
+    let c = SpringChain::stiff();
+    let x0 = c.slow_start(0.1);
+    let t_end = 10.0;
+    let exact = modal_solution(&c, &x0, t_end);
+    let o = IntegratorOptions {
+        rtol: 1e-6,
+        atol: 1e-6,
+        ..IntegratorOptions::with_method(Method::Ros34pw2)
+    };
+    let (x, ros) = run(&c, &x0, t_end, &o);
+    let o = IntegratorOptions {
+        rtol: 1e-6,
+        atol: 1e-6,
+        ..IntegratorOptions::with_method(Method::Dopri5)
+    };
+    let (xd, dp) = run(&c, &x0, t_end, &o);
+    let (sr, sd) = (ros.stats(), dp.stats());
+    eprintln!("ros34pw2 {sr:?} body err {:.2e}", (x[0] - exact[0]).abs());
+    eprintln!("dopri5 {sd:?} body err {:.2e}", (xd[0] - exact[0]).abs());
+    assert!((x[0] - exact[0]).abs() < 1e-5);
+    assert!((xd[0] - exact[0]).abs() < 1e-5);
+    assert!(
+        sr.accepted * 50 < sd.accepted,
+        "{} vs {}",
+        sr.accepted,
+        sd.accepted
+    );
+    assert!(
+        sr.rhs_calls * 50 < sd.rhs_calls,
+        "{} vs {}",
+        sr.rhs_calls,
+        sd.rhs_calls
+    );
+}
+
+/// Energy of the undamped chain after 10 s (slow start, E₀ = ½·10·0.1² ≈ 0.05 J): the relative
+/// drift falls with rtol = atol (a factor ≥ 10 per factor 100) and stays below 100·rtol.
+#[test]
+fn stiff_chain_energy_is_conserved_within_a_tolerance_that_shrinks_with_rtol() {
+    let c = SpringChain::stiff();
+    let x0 = c.slow_start(0.1);
+    let e0 = c.energy(&x0);
+    let mut prev = f64::INFINITY;
+    for rtol in [1e-3, 1e-5, 1e-7] {
+        let o = IntegratorOptions {
+            rtol,
+            atol: rtol,
+            ..IntegratorOptions::with_method(Method::Ros34pw2)
+        };
+        let (x, it) = run(&c, &x0, 10.0, &o);
+        let drift = ((c.energy(&x) - e0) / e0).abs();
+        eprintln!("rtol {rtol:e}: energy drift {drift:.3e} {:?}", it.stats());
+        assert!(drift < 100.0 * rtol, "rtol {rtol}: drift {drift}");
+        assert!(drift < prev / 10.0, "rtol {rtol}: drift {drift} vs {prev}");
+        prev = drift;
+    }
+}
+
+/// The nonlinear, damped, tension-only 3-D tether: ROS34PW2 at rtol 1e-4 agrees with a tight
+/// DOPRI5 reference (rtol 1e-10) on the kite position after 5 s to 1e-3 m (kite moves ~10 m).
+#[test]
+fn stiff_method_matches_tight_explicit_reference_on_nonlinear_tether() {
+    let sys = Tether3d::plant_like();
+    let x0 = sys.start();
+    let t_end = 5.0;
+    let o = IntegratorOptions {
+        rtol: 1e-10,
+        atol: 1e-10,
+        ..IntegratorOptions::with_method(Method::Dopri5)
+    };
+    let (xr, dp) = run(&sys, &x0, t_end, &o);
+    let o = IntegratorOptions {
+        rtol: 1e-4,
+        atol: 1e-6,
+        ..IntegratorOptions::with_method(Method::Ros34pw2)
+    };
+    let (x, ros) = run(&sys, &x0, t_end, &o);
+    let j = 3 * (sys.n - 1);
+    let err = (0..3)
+        .map(|i| (x[j + i] - xr[j + i]).abs())
+        .fold(0.0, f64::max);
+    let moved = (0..3)
+        .map(|i| (xr[j + i] - x0[j + i]).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    eprintln!(
+        "tether: kite moved {moved:.2} m, err {err:.2e}; ros {:?}; dopri5 {:?}",
+        ros.stats(),
+        dp.stats()
+    );
+    assert!(err < 1e-3, "kite position error {err}");
+}

@@ -1,0 +1,3 @@
+//! Integration tests of kitevtol-core: one binary made of modules.
+
+mod integrators;

@@ -1,7 +1,11 @@
-//! Dense LU factorisation with partial pivoting into preallocated storage, for the Newton-type
-//! matrices of the stiff integrator (no allocation after construction).
+//! Dense LU factorisation with partial pivoting into preallocated storage, for the matrices
+//! I/(γh) − W of the stiff integrator (no allocation after construction).
+//!
+//! Storage is column-major so that both the elimination and the triangular solves are
+//! column updates (axpy) on contiguous memory: no floating-point reduction chains, which
+//! made a row-major (dot-product) solve ~10× slower at n ≈ 70 (measured with `perf`).
 
-/// P A = L U of an n×n matrix, stored row-major in place (L unit lower, U upper).
+/// P A = L U of an n×n matrix, stored column-major in place (L unit lower, U upper).
 #[derive(Debug, Clone)]
 pub struct DenseLu {
     n: usize,
@@ -19,7 +23,8 @@ impl DenseLu {
         }
     }
 
-    /// The matrix to factor (row-major, entry (i, j) at `i·n + j`); fill it, then [`factor`](Self::factor).
+    /// The matrix to factor, column-major: entry (i, j) at `j·n + i`. Fill it, then
+    /// [`factor`](Self::factor).
     pub fn matrix_mut(&mut self) -> &mut [f64] {
         &mut self.a
     }
@@ -29,12 +34,12 @@ impl DenseLu {
         let n = self.n;
         let a = &mut self.a;
         for k in 0..n {
+            let col = &a[k * n..(k + 1) * n];
             let mut p = k;
-            let mut best = a[k * n + k].abs();
-            for i in k + 1..n {
-                let v = a[i * n + k].abs();
-                if v > best {
-                    best = v;
+            let mut best = col[k].abs();
+            for (i, v) in col.iter().enumerate().skip(k + 1) {
+                if v.abs() > best {
+                    best = v.abs();
                     p = i;
                 }
             }
@@ -44,18 +49,21 @@ impl DenseLu {
             self.piv[k] = p;
             if p != k {
                 for j in 0..n {
-                    a.swap(k * n + j, p * n + j);
+                    a.swap(j * n + k, j * n + p);
                 }
             }
-            let inv = 1.0 / a[k * n + k];
-            let (top, bottom) = a.split_at_mut((k + 1) * n);
-            let row_k = &top[k * n + k + 1..k * n + n];
-            for row in bottom.chunks_exact_mut(n) {
-                let l = row[k] * inv;
-                row[k] = l;
-                if l != 0.0 {
-                    for (x, u) in row[k + 1..].iter_mut().zip(row_k) {
-                        *x -= l * u;
+            let (left, right) = a.split_at_mut((k + 1) * n);
+            let col_k = &mut left[k * n..];
+            let inv = 1.0 / col_k[k];
+            for v in &mut col_k[k + 1..] {
+                *v *= inv;
+            }
+            let l = &col_k[k + 1..];
+            for col_j in right.chunks_exact_mut(n) {
+                let ukj = col_j[k];
+                if ukj != 0.0 {
+                    for (x, li) in col_j[k + 1..].iter_mut().zip(l) {
+                        *x -= ukj * li;
                     }
                 }
             }
@@ -73,15 +81,24 @@ impl DenseLu {
                 b.swap(k, p);
             }
         }
-        for i in 1..n {
-            let row = &a[i * n..i * n + i];
-            let s: f64 = row.iter().zip(&b[..i]).map(|(l, x)| l * x).sum();
-            b[i] -= s;
+        for j in 0..n {
+            let bj = b[j];
+            if bj != 0.0 {
+                let col = &a[j * n + j + 1..(j + 1) * n];
+                for (x, l) in b[j + 1..].iter_mut().zip(col) {
+                    *x -= bj * l;
+                }
+            }
         }
-        for i in (0..n).rev() {
-            let row = &a[i * n + i + 1..i * n + n];
-            let s: f64 = row.iter().zip(&b[i + 1..]).map(|(u, x)| u * x).sum();
-            b[i] = (b[i] - s) / a[i * n + i];
+        for j in (0..n).rev() {
+            b[j] /= a[j * n + j];
+            let bj = b[j];
+            if bj != 0.0 {
+                let col = &a[j * n..j * n + j];
+                for (x, u) in b[..j].iter_mut().zip(col) {
+                    *x -= bj * u;
+                }
+            }
         }
     }
 }
@@ -102,7 +119,7 @@ mod tests {
         let mut lu = DenseLu::new(n);
         for i in 0..n {
             for j in 0..n {
-                lu.matrix_mut()[i * n + j] = m[(i, j)];
+                lu.matrix_mut()[j * n + i] = m[(i, j)];
             }
         }
         assert!(lu.factor());

@@ -152,11 +152,11 @@ impl RosenbrockW {
         let n = self.c.x.len();
         let d = 1.0 / (self.tab.gamma * h);
         let a = self.lu.matrix_mut();
-        for (dst, src) in a.iter_mut().zip(&self.jac) {
-            *dst = -src;
-        }
-        for i in 0..n {
-            a[i * n + i] += d;
+        for (j, col) in a.chunks_exact_mut(n).enumerate() {
+            for (i, v) in col.iter_mut().enumerate() {
+                *v = -self.jac[i * n + j];
+            }
+            col[j] += d;
         }
         self.c.stats.factorizations += 1;
         if self.lu.factor() {

@@ -32,7 +32,12 @@ fn chain_second(c: &SpringChain, x0: &[f64], o: &IntegratorOptions) -> (Vec<f64>
 
 /// The simulator's pattern: inputs (the kite's lift, 600 N ± 100 N at 0.5 Hz) changed every
 /// control period, plant advanced to the next sample with the input held.
-fn control_loop(sys: &Tether3d, x0: &[f64], o: &IntegratorOptions, t_end: f64) -> (Vec<f64>, Stats) {
+fn control_loop(
+    sys: &Tether3d,
+    x0: &[f64],
+    o: &IntegratorOptions,
+    t_end: f64,
+) -> (Vec<f64>, Stats) {
     let mut sys = *sys;
     let mut it = Integrator::new(o, sys.dim()).unwrap();
     let mut ev = Events::none();
@@ -42,7 +47,8 @@ fn control_loop(sys: &Tether3d, x0: &[f64], o: &IntegratorOptions, t_end: f64) -
         let t = k as f64 * DT_CONTROL;
         sys.lift = 600.0 + 100.0 * (std::f64::consts::PI * t).sin();
         it.inputs_changed();
-        it.advance_to(&sys, (k + 1) as f64 * DT_CONTROL, &mut ev).unwrap();
+        it.advance_to(&sys, (k + 1) as f64 * DT_CONTROL, &mut ev)
+            .unwrap();
     }
     (it.x().to_vec(), it.stats())
 }
@@ -58,7 +64,11 @@ fn settled(sys: &Tether3d) -> Vec<f64> {
 }
 
 fn max_pos_err(a: &[f64], b: &[f64], n_pos: usize) -> f64 {
-    a[..n_pos].iter().zip(&b[..n_pos]).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+    a[..n_pos]
+        .iter()
+        .zip(&b[..n_pos])
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
 }
 
 fn bench_chain(c: &mut Criterion) {
@@ -66,8 +76,14 @@ fn bench_chain(c: &mut Criterion) {
     let x0 = chain.slow_start(0.1);
     let (xref, _) = chain_second(&chain, &x0, &opts(Method::Dopri5, 1e-12));
     let mut g = c.benchmark_group("stiff_chain_70_states_1s");
-    g.sample_size(10).measurement_time(Duration::from_secs(3)).warm_up_time(Duration::from_millis(500));
-    for (method, tol) in [(Method::Dopri5, 1e-6), (Method::Ros34pw2, 1e-6), (Method::Ros34pw2, 1e-4)] {
+    g.sample_size(10)
+        .measurement_time(Duration::from_secs(3))
+        .warm_up_time(Duration::from_millis(500));
+    for (method, tol) in [
+        (Method::Dopri5, 1e-6),
+        (Method::Ros34pw2, 1e-6),
+        (Method::Ros34pw2, 1e-4),
+    ] {
         let o = opts(method, tol);
         let (x, s) = chain_second(&chain, &x0, &o);
         println!(
@@ -83,12 +99,21 @@ fn bench_chain(c: &mut Criterion) {
 
 fn bench_tether(c: &mut Criterion) {
     let long = Tether3d::plant_like();
-    let short = Tether3d { n: 6, length: 10.0, ..long };
-    for (name, sys) in [("tether_50m_66_states", long), ("tether_10m_36_states", short)] {
+    let short = Tether3d {
+        n: 6,
+        length: 10.0,
+        ..long
+    };
+    for (name, sys) in [
+        ("tether_50m_66_states", long),
+        ("tether_10m_36_states", short),
+    ] {
         let x0 = settled(&sys);
         let (xref, _) = control_loop(&sys, &x0, &opts(Method::Dopri5, 1e-11), 1.0);
         let mut g = c.benchmark_group(format!("{name}_control_loop_100Hz_1s"));
-        g.sample_size(10).measurement_time(Duration::from_secs(3)).warm_up_time(Duration::from_millis(500));
+        g.sample_size(10)
+            .measurement_time(Duration::from_secs(3))
+            .warm_up_time(Duration::from_millis(500));
         for (method, tol) in [
             (Method::Dopri5, 1e-4),
             (Method::BogackiShampine3, 1e-4),
@@ -114,7 +139,9 @@ fn bench_rhs(c: &mut Criterion) {
     let sys = Tether3d::plant_like();
     let x = settled(&sys);
     let mut dx = vec![0.0; sys.dim()];
-    c.bench_function("tether3d_66_rhs", |b| b.iter(|| sys.rhs(0.0, black_box(&x), &mut dx)));
+    c.bench_function("tether3d_66_rhs", |b| {
+        b.iter(|| sys.rhs(0.0, black_box(&x), &mut dx))
+    });
 }
 
 criterion_group!(benches, bench_rhs, bench_chain, bench_tether);

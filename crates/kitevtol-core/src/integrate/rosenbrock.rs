@@ -2,7 +2,7 @@
 //!
 //! Per step: s right-hand sides and s solves with one LU of (I/(γh) − W), no Newton iteration.
 //! Because a W-method keeps its order for any W, the Jacobian W is reused over many steps and
-//! the LU is reused while h is unchanged (the step is not grown by less than [`KEEP_H`]).
+//! the LU is reused while h is unchanged (small changes of h proposed by the controller are ignored, see [`KEEP_H`]).
 //! W is refreshed after a rejected step, after `jacobian_max_age` accepted steps and after a
 //! reset of the state (not when only the inputs change: that costs one RHS call).
 //! Dense output: cubic Hermite through (x_n, f_n) and (x_{n+1}, f_{n+1}), where f_{n+1} is the first stage of the next step.
@@ -20,9 +20,13 @@ use crate::error::{Error, Result};
 /// the steps through rejections: keep it at rounding level.
 pub const LU_REUSE: f64 = 1e-6;
 
-/// The controller's proposal is ignored (h kept, LU reused) when it would grow the step by a
-/// factor in [1, KEEP_H] (as RADAU5 does, Hairer and Wanner II, IV.8).
+/// The controller's proposal is ignored (h kept, LU reused) when it would change the step by
+/// a factor in [KEEP_LOW, KEEP_H] (RADAU5 keeps h for [1, 1.2], Hairer and Wanner II, IV.8).
+/// Measured on the 66-state tether in a 100 Hz control loop at rtol 1e-4: [1, 1.2] → 135 LUs
+/// per simulated second, [0.9, 1.2] → 59, [0.8, 1.2] → 39, with the same rejections.
 pub const KEEP_H: f64 = 1.2;
+/// Lower end of the window of [`KEEP_H`].
+pub const KEEP_LOW: f64 = 0.8;
 
 /// Number of stages of the implemented method.
 const S: usize = 4;
@@ -278,7 +282,7 @@ impl RosenbrockW {
     ) {
         self.c.accept(h, lands, t_stop, &mut self.x_new);
         self.h_last = h;
-        let keep = self.lu_h == h && (1.0..=KEEP_H).contains(&fac);
+        let keep = self.lu_h == h && (KEEP_LOW..=KEEP_H).contains(&fac);
         self.c.h = if keep { h } else { h * fac };
         std::mem::swap(&mut self.fx, &mut self.f_prev);
         sys.rhs(self.c.t, &self.c.x, &mut self.fx);

@@ -92,7 +92,8 @@ impl Common {
         if h >= rest * (1.0 - 1e-12) {
             return Ok((rest, true));
         }
-        let steps = (rest / h).ceil();
+        // The tolerance keeps n stable when h was itself rest/n up to rounding.
+        let steps = (rest / h * (1.0 - 1e-9)).ceil();
         if steps <= EQUALISE_STEPS {
             h = rest / steps;
         }

@@ -110,6 +110,12 @@ fn bench_tether(c: &mut Criterion) {
     ] {
         let x0 = settled(&sys);
         let (xref, _) = control_loop(&sys, &x0, &opts(Method::Dopri5, 1e-11), 1.0);
+        let (xref10, _) = control_loop(&sys, &x0, &opts(Method::Dopri5, 1e-11), 10.0);
+        let (x10, s10) = control_loop(&sys, &x0, &IntegratorOptions::default(), 10.0);
+        println!(
+            "{name} default options over 10 s: max position error {:.2e} m; {s10:?}",
+            max_pos_err(&x10, &xref10, 3 * sys.n)
+        );
         let mut g = c.benchmark_group(format!("{name}_control_loop_100Hz_1s"));
         g.sample_size(10)
             .measurement_time(Duration::from_secs(3))

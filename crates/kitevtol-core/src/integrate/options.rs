@@ -20,6 +20,10 @@ pub enum Method {
 
 /// Options of every integrator. Tolerances are per component: a step is accepted when the
 /// RMS over components of `err_i / (atol + rtol·max(|x_i|, |x_i,new|))` is ≤ 1.
+///
+/// The default (ROS34PW2, rtol = atol = 1e-3) was chosen on the plant-like tether test problems
+/// in a 100 Hz zero-order-hold loop (benches/benches/integrators.rs): position errors ~2e-4 m
+/// per simulated second against a DOPRI5 reference at 1e-11, at 4-13× less work than DOPRI5.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct IntegratorOptions {
@@ -50,8 +54,8 @@ impl Default for IntegratorOptions {
     fn default() -> Self {
         IntegratorOptions {
             method: Method::Ros34pw2,
-            rtol: 1e-4,
-            atol: 1e-6,
+            rtol: 1e-3,
+            atol: 1e-3,
             h_init: 0.0,
             h_max: 1e3,
             h_min: 0.0,

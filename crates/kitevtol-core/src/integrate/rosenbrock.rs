@@ -8,8 +8,8 @@
 //! Dense output: cubic Hermite through (x_n, f_n) and (x_{n+1}, f_{n+1}), where f_{n+1} is the first stage of the next step.
 
 use super::OdeSystem;
-use super::lu::DenseLu;
 use super::options::IntegratorOptions;
+use super::stage_matrix::StageMatrix;
 use super::step_control::{error_norm, initial_step};
 use super::stepper::Common;
 use super::tableau::RosenbrockTableau;
@@ -48,9 +48,8 @@ pub(crate) struct RosenbrockW {
     /// Accepted steps since the Jacobian was computed; `None` = no valid Jacobian.
     jac_age: Option<u32>,
     jac_max_age: u32,
-    lu: DenseLu,
-    /// The step the LU was built for; 0 = no valid LU.
-    lu_h: f64,
+    /// I/(γh) − W, factored; `None` until the first step tells the system's structure.
+    stage: Option<StageMatrix>,
     u: Vec<f64>,
     xs: Vec<f64>,
     fs: Vec<f64>,
@@ -109,8 +108,7 @@ impl RosenbrockW {
             jac: vec![0.0; n * n],
             jac_age: None,
             jac_max_age: o.jacobian_max_age,
-            lu: DenseLu::new(n),
-            lu_h: 0.0,
+            stage: None,
             u: vec![0.0; S * n],
             xs: vec![0.0; n],
             fs: vec![0.0; n],
@@ -134,7 +132,17 @@ impl RosenbrockW {
     pub fn forget_jacobian(&mut self) {
         self.invalidate();
         self.jac_age = None;
-        self.lu_h = 0.0;
+        self.invalidate_lu();
+    }
+
+    fn invalidate_lu(&mut self) {
+        if let Some(st) = &mut self.stage {
+            st.h = 0.0;
+        }
+    }
+
+    fn lu_h(&self) -> f64 {
+        self.stage.as_ref().map_or(0.0, |st| st.h)
     }
 
     fn refresh_jacobian<Sy: OdeSystem + ?Sized>(&mut self, sys: &Sy) {
@@ -148,23 +156,18 @@ impl RosenbrockW {
         self.c.stats.rhs_calls += calls;
         self.c.stats.jacobians += 1;
         self.jac_age = Some(0);
-        self.lu_h = 0.0;
+        self.invalidate_lu();
     }
 
     /// Builds and factors I/(γh) − W. Errors when it is singular.
     fn factor(&mut self, h: f64) -> Result<()> {
-        let n = self.c.x.len();
         let d = 1.0 / (self.tab.gamma * h);
-        let a = self.lu.matrix_mut();
-        for (j, col) in a.chunks_exact_mut(n).enumerate() {
-            for (i, v) in col.iter_mut().enumerate() {
-                *v = -self.jac[i * n + j];
-            }
-            col[j] += d;
-        }
         self.c.stats.factorizations += 1;
-        if self.lu.factor() {
-            self.lu_h = h;
+        let ok = self
+            .stage
+            .as_mut()
+            .is_some_and(|st| st.factor(&self.jac, d, h));
+        if ok {
             Ok(())
         } else {
             Err(Error::Simulation {
@@ -180,6 +183,17 @@ impl RosenbrockW {
     /// Takes one accepted step towards `t_stop` (> t), never beyond it.
     pub fn step<Sy: OdeSystem + ?Sized>(&mut self, sys: &Sy, t_stop: f64) -> Result<()> {
         let n = self.c.x.len();
+        if self.stage.is_none() {
+            let nq = sys.second_order_dim();
+            if 2 * nq > n {
+                return Err(Error::config(
+                    "system.second_order_dim",
+                    nq,
+                    format!("<= dim/2 = {}", n / 2),
+                ));
+            }
+            self.stage = Some(StageMatrix::new(n, nq));
+        }
         if !self.fx_valid {
             sys.rhs(self.c.t, &self.c.x, &mut self.fx);
             self.c.stats.rhs_calls += 1;
@@ -200,9 +214,11 @@ impl RosenbrockW {
         }
         loop {
             let (h, lands) = self.c.step_size(t_stop, self.tab.name)?;
-            if self.lu_h == 0.0 || (h / self.lu_h - 1.0).abs() > LU_REUSE {
+            let lu_h = self.lu_h();
+            if lu_h == 0.0 || (h / lu_h - 1.0).abs() > LU_REUSE {
                 self.factor(h)?;
             }
+            let d = 1.0 / (self.tab.gamma * self.lu_h());
             let t = self.c.t;
             for i in 0..S {
                 if i == 0 {
@@ -225,7 +241,9 @@ impl RosenbrockW {
                         *f += c * u;
                     }
                 }
-                self.lu.solve(&mut self.fs);
+                if let Some(st) = &mut self.stage {
+                    st.solve(&mut self.fs, d);
+                }
                 self.u[i * n..(i + 1) * n].copy_from_slice(&self.fs);
             }
             self.c.stats.rhs_calls += (S - 1) as u64;
@@ -282,7 +300,7 @@ impl RosenbrockW {
     ) {
         self.c.accept(h, lands, t_stop, &mut self.x_new);
         self.h_last = h;
-        let keep = self.lu_h == h && (KEEP_LOW..=KEEP_H).contains(&fac);
+        let keep = self.lu_h() == h && (KEEP_LOW..=KEEP_H).contains(&fac);
         self.c.h = if keep { h } else { h * fac };
         std::mem::swap(&mut self.fx, &mut self.f_prev);
         sys.rhs(self.c.t, &self.c.x, &mut self.fx);

@@ -150,6 +150,9 @@ impl OdeSystem for SpringChain {
     fn dim(&self) -> usize {
         2 * (self.n + 1)
     }
+    fn second_order_dim(&self) -> usize {
+        self.n + 1
+    }
     fn rhs(&self, _t: f64, x: &[f64], dx: &mut [f64]) {
         let d = self.n + 1;
         let (q, v) = x.split_at(d);
@@ -228,6 +231,9 @@ impl Tether3d {
 impl OdeSystem for Tether3d {
     fn dim(&self) -> usize {
         6 * self.n
+    }
+    fn second_order_dim(&self) -> usize {
+        3 * self.n
     }
     fn rhs(&self, _t: f64, x: &[f64], dx: &mut [f64]) {
         let n = self.n;

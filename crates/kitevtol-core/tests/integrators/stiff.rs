@@ -134,3 +134,57 @@ fn stiff_method_matches_tight_explicit_reference_on_nonlinear_tether() {
     );
     assert!(err < 1e-3, "kite position error {err}");
 }
+
+/// The tether without its declared (q, v) structure: the stiff method's full-size solves.
+struct Unstructured(Tether3d);
+
+impl kitevtol_core::integrate::OdeSystem for Unstructured {
+    fn dim(&self) -> usize {
+        self.0.dim()
+    }
+    fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
+        self.0.rhs(t, x, dx)
+    }
+}
+
+/// The reduced (second-order) solve changes only rounding. With fixed steps (1 ms, 1 s, the
+/// Jacobian refreshed every 50 steps) the states agree to 1e-7 (states up to ~35 m: a relative
+/// 3e-9: rounding amplified by the stiff stage matrices); adaptively, a rounding
+/// difference may flip a borderline step decision, so there the runs agree to the tolerance
+/// (1e-3 m at rtol = atol = 1e-4) with step counts within 2 %.
+#[test]
+fn second_order_reduction_gives_the_same_trajectory() {
+    use kitevtol_core::integrate::OdeSystem;
+    let sys = Tether3d::plant_like();
+    assert_eq!(sys.second_order_dim(), 3 * sys.n);
+    let x0 = sys.start();
+    let max_diff = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max)
+    };
+    let o = IntegratorOptions {
+        fixed_step: 1e-3,
+        ..IntegratorOptions::with_method(Method::Ros34pw2)
+    };
+    let (a, _) = run(&sys, &x0, 1.0, &o);
+    let (b, _) = run(&Unstructured(sys), &x0, 1.0, &o);
+    let diff = max_diff(&a, &b);
+    eprintln!("fixed steps, reduced vs full: max state difference {diff:.2e}");
+    assert!(diff < 1e-7, "{diff}");
+    let o = IntegratorOptions {
+        rtol: 1e-4,
+        atol: 1e-4,
+        ..IntegratorOptions::with_method(Method::Ros34pw2)
+    };
+    let (a, ia) = run(&sys, &x0, 2.0, &o);
+    let (b, ib) = run(&Unstructured(sys), &x0, 2.0, &o);
+    let (na, nb) = (ia.stats().accepted as f64, ib.stats().accepted as f64);
+    let diff = max_diff(&a[..3 * sys.n], &b[..3 * sys.n]);
+    eprintln!("adaptive: position difference {diff:.2e}, steps {na} vs {nb}");
+    assert!(
+        diff < 1e-3 && (na - nb).abs() <= 0.02 * nb,
+        "{diff}, {na} vs {nb}"
+    );
+}

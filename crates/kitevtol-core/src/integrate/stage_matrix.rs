@@ -1,0 +1,130 @@
+//! The linear systems of the Rosenbrock-W stages, (I/(γh) − W) u = r, factored once per (h, W).
+//!
+//! For a mechanical state x = (q, v, z) with q̇ = v exactly (declared by
+//! [`OdeSystem::second_order_dim`](super::OdeSystem::second_order_dim) = n_q), the first block
+//! row of W is (0, I, 0), so u_q = (r_q + u_v)/d with d = 1/(γh) and only the (n − n_q)-sized
+//! system for (u_v, u_z) is factored (Hairer and Wanner II, IV.7 "second order problems"):
+//!
+//! [d I − W_vv − W_vq/d, −W_vz; −W_zv − W_zq/d, d I − W_zz] (u_v, u_z) = (r_v, r_z) + W_·q r_q / d.
+//!
+//! The result is the same solve up to rounding; LUs cost (1 − n_q/n)³ and solves about half.
+
+use super::lu::DenseLu;
+
+/// The factored stage matrix.
+#[derive(Debug, Clone)]
+pub(crate) struct StageMatrix {
+    n: usize,
+    nq: usize,
+    lu: DenseLu,
+    /// W[n_q.., ..n_q] / d, column-major ((n − n_q) × n_q).
+    wq: Vec<f64>,
+    rq: Vec<f64>,
+    /// The step the factorisation was built for; 0 = none.
+    pub h: f64,
+}
+
+impl StageMatrix {
+    /// Storage for dimension n with n_q leading positions (0 = no structure; 2 n_q ≤ n).
+    pub fn new(n: usize, nq: usize) -> Self {
+        let m = n - nq;
+        StageMatrix {
+            n,
+            nq,
+            lu: DenseLu::new(m),
+            wq: vec![0.0; m * nq],
+            rq: vec![0.0; nq],
+            h: 0.0,
+        }
+    }
+
+    /// Builds and factors the matrix for W = `jac` (row-major n×n) and d = 1/(γh).
+    /// Returns `false` when it is singular or not finite.
+    pub fn factor(&mut self, jac: &[f64], d: f64, h: f64) -> bool {
+        let (n, nq) = (self.n, self.nq);
+        let m = n - nq;
+        let a = self.lu.matrix_mut();
+        for (c, col) in a.chunks_exact_mut(m).enumerate() {
+            for (r, v) in col.iter_mut().enumerate() {
+                let mut w = jac[(nq + r) * n + nq + c];
+                if c < nq {
+                    w += jac[(nq + r) * n + c] / d;
+                }
+                *v = -w;
+            }
+            col[c] += d;
+        }
+        for (i, col) in self.wq.chunks_exact_mut(m).enumerate() {
+            for (r, v) in col.iter_mut().enumerate() {
+                *v = jac[(nq + r) * n + i] / d;
+            }
+        }
+        self.h = 0.0;
+        if self.lu.factor() {
+            self.h = h;
+            true
+        } else {
+            false
+        }
+    }
+
+    /// Solves in place (`b` = r on entry, u on return), with d as given to `factor`.
+    pub fn solve(&mut self, b: &mut [f64], d: f64) {
+        let (n, nq) = (self.n, self.nq);
+        let m = n - nq;
+        if nq == 0 {
+            self.lu.solve(b);
+            return;
+        }
+        let (bq, rest) = b.split_at_mut(nq);
+        self.rq.copy_from_slice(bq);
+        for (i, col) in self.wq.chunks_exact(m).enumerate() {
+            let ri = self.rq[i];
+            if ri != 0.0 {
+                for (x, w) in rest.iter_mut().zip(col) {
+                    *x += ri * w;
+                }
+            }
+        }
+        self.lu.solve(rest);
+        for i in 0..nq {
+            bq[i] = (self.rq[i] + rest[i]) / d;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A mechanical W = [[0, I], [A, B]] (n = 6, n_q = 3): the reduced solve equals the full one
+    /// to 1e-12 (the matrix is well conditioned; this is rounding).
+    #[test]
+    fn reduced_solve_equals_full_solve() {
+        let (n, nq) = (6, 3);
+        let mut jac = vec![0.0; n * n];
+        for i in 0..nq {
+            jac[i * n + nq + i] = 1.0;
+            for j in 0..n {
+                jac[(nq + i) * n + j] = ((i * 5 + j * 3) % 7) as f64 - 3.0;
+            }
+        }
+        let (h, gamma) = (0.01, 0.435_866_521_508_459);
+        let d = 1.0 / (gamma * h);
+        let r: Vec<f64> = (0..n).map(|i| i as f64 - 2.0).collect();
+        let mut full = StageMatrix::new(n, 0);
+        let mut red = StageMatrix::new(n, nq);
+        assert!(full.factor(&jac, d, h) && red.factor(&jac, d, h));
+        let (mut a, mut b) = (r.clone(), r.clone());
+        full.solve(&mut a, d);
+        red.solve(&mut b, d);
+        for i in 0..n {
+            assert!(
+                (a[i] - b[i]).abs() < 1e-12 * a[i].abs().max(1.0),
+                "{i}: {} vs {}",
+                a[i],
+                b[i]
+            );
+        }
+    }
+}

@@ -223,8 +223,9 @@ impl Integrator {
                 Some(h) => {
                     observer(self, h.t);
                     self.interpolate(h.t, &mut buf);
-                    self.reset(h.t, &buf, events)?;
+                    let moved = self.reset(h.t, &buf, events);
                     self.buf = buf;
+                    moved?;
                     return Ok(Stop::Event(h));
                 }
             }

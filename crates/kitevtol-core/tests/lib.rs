@@ -1,4 +1,5 @@
 //! Integration tests of kitevtol-core: one binary made of modules, one per area.
 
 mod equilibrium;
+mod integrators;
 mod plant;

@@ -104,3 +104,19 @@ def test_wind_figures_hold_the_model_data() -> None:
     fig = plot.turbulence_spectra(duration=500.0)
     # Time series panel: three gust components over the first 60 s.
     assert len(fig.axes[0].get_lines()) == 3 and fig.axes[0].get_lines()[0].get_xdata()[-1] <= 60.0
+
+
+@pytest.mark.parametrize(
+    ("call", "field"),
+    [
+        (lambda: kitevtol.wind.shear_speed([10.0, float("nan")], 5.0), "h"),
+        (lambda: kitevtol.wind.turbulence_series(5.0, 50.0, 10.0, 0.01, 10.0, -1), "seed"),
+        (lambda: kitevtol.wind.WindField(None, 10.0).velocity([0.0, float("inf"), 50.0], 0.0), "points"),
+        (lambda: kitevtol.wind.WindField(None, 10.0).velocity([0.0, 0.0, 50.0], float("nan")), "t"),
+    ],
+)
+def test_non_finite_inputs_are_config_errors(call, field) -> None:
+    # Never NaN out for NaN in: the boundary names the offending argument.
+    with pytest.raises(kitevtol.ConfigError) as info:
+        call()
+    assert info.value.field == field

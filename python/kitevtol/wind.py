@@ -24,6 +24,17 @@ FOOT = 0.3048
 _Z0_CATEGORY_C = 0.15 * FOOT
 
 
+def _finite(name: str, values: npt.ArrayLike) -> npt.NDArray[np.float64]:
+    """``values`` as a float array; ConfigError naming ``name`` unless every entry is finite."""
+    try:
+        arr = np.asarray(values, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ConfigError(f"{name} must be numbers, not {values!r}", name, repr(values), "finite numbers") from None
+    if not np.all(np.isfinite(arr)):
+        raise ConfigError(f"{name} must be finite, got {arr[~np.isfinite(arr)].ravel()[0]}", name, "non-finite", "finite numbers")
+    return arr
+
+
 def _z0(config: SystemConfig | None) -> float:
     return _Z0_CATEGORY_C if config is None else resolve(config).wind.roughness_length
 
@@ -36,7 +47,7 @@ def shear_speed(h: npt.ArrayLike, w20: float, config: SystemConfig | None = None
     come from ``config.wind`` (default: category C, hold). Above 1000 ft the 1000 ft value
     is held. Element-wise over ``h``.
     """
-    return _core.wind_shear_speed(resolve(config).to_json(), float(w20), np.asarray(h, dtype=np.float64))
+    return _core.wind_shear_speed(resolve(config).to_json(), float(w20), _finite("h", h))
 
 
 def release_altitude(
@@ -69,6 +80,8 @@ def turbulence_series(
     reference/dryden.md §3 makes variance, spectrum and autocorrelation right for any ``dt``.
     The same ``seed`` gives the same bits on every run. ``speed = 0`` gives a frozen gust.
     """
+    if not (isinstance(seed, (int, np.integer)) and 0 <= seed < 2**64):
+        raise ConfigError(f"seed must be an integer in [0, 2**64), not {seed!r}", "seed", repr(seed), "an integer in [0, 2**64)")
     return _core.wind_turbulence_series(float(w20), float(height), float(speed), float(dt), float(duration), int(seed))
 
 
@@ -101,13 +114,13 @@ class WindField:
     def velocity(self, points: npt.ArrayLike, t: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """Wind velocity [m/s] in W at ``points`` (shape (3,) or (N, 3)) [m] and times ``t``
         [s] (a scalar or shape (N,)); returns shape (3,) or (N, 3)."""
-        p = np.asarray(points, dtype=np.float64)
+        p = _finite("points", points)
         single = p.ndim == 1
         p2 = np.ascontiguousarray(np.atleast_2d(p))
         if p2.ndim != 2 or p2.shape[1] != 3:
             raise ConfigError(f"points must have shape (3,) or (N, 3), not {p.shape}", "points", str(p.shape), "(3,) or (N, 3)")
         try:
-            times = np.ascontiguousarray(np.broadcast_to(np.asarray(t, dtype=np.float64), (p2.shape[0],)))
+            times = np.ascontiguousarray(np.broadcast_to(_finite("t", t), (p2.shape[0],)))
         except ValueError:
             shape = np.shape(t)
             raise ConfigError(f"t of shape {shape} does not match {p2.shape[0]} points", "t", str(shape), "a scalar or shape (N,)") from None

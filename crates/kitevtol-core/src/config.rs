@@ -588,7 +588,7 @@ impl SystemConfig {
     }
 }
 
-fn path_error<E: std::fmt::Display>(e: serde_path_to_error::Error<E>) -> Error {
+pub(crate) fn path_error<E: std::fmt::Display>(e: serde_path_to_error::Error<E>) -> Error {
     let field = e.path().to_string();
     Error::config(
         if field == "." {

@@ -5,10 +5,12 @@
 pub mod aero;
 pub mod analysis;
 pub mod config;
+pub mod control;
 pub mod error;
 pub mod frames;
 pub mod integrate;
 pub mod model;
+pub mod sim;
 pub mod wind;
 
 pub use config::SystemConfig;

@@ -3,3 +3,4 @@
 mod equilibrium;
 mod integrators;
 mod plant;
+mod sim;

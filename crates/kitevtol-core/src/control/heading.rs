@@ -1,0 +1,191 @@
+//! The kite heading controller of the paper (eq. 45-60, SPEC §6): it tracks a commanded
+//! tangential heading Ψ_t,c (0 = kite pointing to the zenith) with the steering input u_s.
+//!
+//! Turn-rate model (Jehle and Schmehl 2014, reference/kps4.md §5): Ψ̇_t cos Θ_t ≈ c1 v_a u_s
+//! (+ a gravity term treated as a disturbance), so the dynamic inversion
+//!
+//! * reference filter Ψ̇_t,r = (Ψ_t,c − Ψ_t,r)/τ_Ψ (state Ψ_t,r),
+//! * error e_Ψ = Ψ_t,r − Ψ_t (wrapped to (−π, π]),
+//! * pseudo-control ν_Ψ = Ψ̇_t,r + k_p e_Ψ + k_i ∫ e_Ψ dt,
+//! * u_s = cos Θ_t ν_Ψ / (c1 v_a), saturated to [−1, 1],
+//!
+//! with conditional-integration anti-windup: the integral is frozen while u_s is saturated
+//! and the error would drive it further into the limit. Discretised exactly for a constant
+//! command over a sample (the filter's exponential), integral by the forward rule.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Result, check_positive, check_range};
+
+/// Parameters of the heading controller (defaults in `Default`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct HeadingParams {
+    /// Turn-rate coefficient c1 [rad/m] of our four-point kite, identified with the steering
+    /// case (README "## Simulation": 0.096-0.10 rad/m at 8-10 m/s; published values for the
+    /// real kite 0.0613 and 0.0786 rad/m).
+    pub c1: f64,
+    /// Proportional gain k_p [1/s] (default 1.5: above the ≈ 0.22 1/s open-loop growth rate
+    /// of the parked kite's heading, below the ≈ 4 1/s where the roll lag of the four-point
+    /// kite starts to matter).
+    pub kp: f64,
+    /// Integral gain k_i [1/s²] (default 0.3).
+    pub ki: f64,
+    /// Time constant τ_Ψ of the reference filter [s] (default 1).
+    pub tau: f64,
+    /// Floor of the apparent wind speed in the inversion [m/s] (default 1; protects the
+    /// division in calm air).
+    pub min_apparent_speed: f64,
+}
+
+impl Default for HeadingParams {
+    fn default() -> Self {
+        Self {
+            c1: 0.098,
+            kp: 1.5,
+            ki: 0.3,
+            tau: 1.0,
+            min_apparent_speed: 1.0,
+        }
+    }
+}
+
+impl HeadingParams {
+    /// Checks every field; errors name it as `heading.<name>`.
+    pub fn validate(&self) -> Result<()> {
+        check_positive("heading.c1", self.c1, 10.0)?;
+        check_range("heading.kp", self.kp, 0.0, 100.0)?;
+        check_range("heading.ki", self.ki, 0.0, 100.0)?;
+        check_positive("heading.tau", self.tau, 1e3)?;
+        check_positive("heading.min_apparent_speed", self.min_apparent_speed, 100.0)
+    }
+}
+
+/// The controller's state: reference heading Ψ_t,r [rad] and error integral [rad s].
+#[derive(Debug, Clone, PartialEq)]
+pub struct HeadingController {
+    params: HeadingParams,
+    reference: f64,
+    integral: f64,
+}
+
+/// Wraps an angle to (−π, π] [rad].
+pub fn wrap_angle(a: f64) -> f64 {
+    let two_pi = std::f64::consts::TAU;
+    let w = a - two_pi * (a / two_pi).round();
+    if w <= -std::f64::consts::PI {
+        w + two_pi
+    } else {
+        w
+    }
+}
+
+impl HeadingController {
+    /// A controller whose reference starts at the measured heading `heading` [rad], so a
+    /// kite that is not yet at the command is turned smoothly (validated parameters).
+    pub fn new(params: HeadingParams, heading: f64) -> Result<Self> {
+        params.validate()?;
+        Ok(Self {
+            params,
+            reference: heading,
+            integral: 0.0,
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &HeadingParams {
+        &self.params
+    }
+
+    /// Current reference heading Ψ_t,r [rad].
+    pub fn reference(&self) -> f64 {
+        self.reference
+    }
+
+    /// One control sample of length `dt` [s]: from the command `command` Ψ_t,c, the measured
+    /// heading Ψ_t and pitch Θ_t [rad] and apparent wind speed v_a [m/s], the steering input
+    /// u_s ∈ [−1, 1] to hold until the next sample.
+    pub fn update(&mut self, dt: f64, command: f64, heading: f64, pitch: f64, v_a: f64) -> f64 {
+        let p = &self.params;
+        let gap = wrap_angle(command - self.reference);
+        let rate_r = gap / p.tau;
+        let error = wrap_angle(self.reference - heading);
+        let nu = rate_r + p.kp * error + p.ki * self.integral;
+        let raw = pitch.cos() * nu / (p.c1 * v_a.max(p.min_apparent_speed));
+        let u = if raw.is_finite() {
+            raw.clamp(-1.0, 1.0)
+        } else {
+            0.0
+        };
+        // Anti-windup: integrate unless saturated with the error pushing further out.
+        let saturated = raw.abs() > 1.0 && raw.signum() == error.signum();
+        if !saturated {
+            self.integral += error * dt;
+        }
+        // Exact step of the first-order reference filter over the sample.
+        self.reference = wrap_angle(command - gap * (-dt / p.tau).exp());
+        u
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wrap_keeps_angles_in_half_open_interval() {
+        let pi = std::f64::consts::PI;
+        assert_eq!(wrap_angle(pi), pi);
+        assert!((wrap_angle(-pi) - pi).abs() < 1e-15);
+        assert!((wrap_angle(3.0 * pi / 2.0) + pi / 2.0).abs() < 1e-15);
+        assert_eq!(wrap_angle(0.3), 0.3);
+    }
+
+    /// On the model it inverts (Ψ̇ cos Θ = c1 v_a u_s), the loop is linear: the heading
+    /// follows the reference filter exactly when started on it, and a step error decays.
+    #[test]
+    fn inverts_the_turn_rate_model() {
+        let params = HeadingParams::default();
+        let (dt, v_a, pitch) = (0.001, 10.0, -0.1);
+        let mut c = HeadingController::new(params, 0.0).unwrap();
+        let mut psi = 0.2; // initial error −0.2 rad
+        for _ in 0..20_000 {
+            let u = c.update(dt, 0.0, psi, pitch, v_a);
+            psi += dt * params.c1 * v_a * u / pitch.cos();
+        }
+        // 20 s ≫ 1/k_p = 0.67 s: the error has died out (well below 1e-4 rad).
+        assert!(psi.abs() < 1e-4, "{psi}");
+        // A 1 rad command through the filter: after 5 τ the heading is within 1 % of it
+        // (e^-5 = 0.7 % of the step left in the reference, the tracking error is smaller).
+        let mut c = HeadingController::new(params, 0.0).unwrap();
+        let mut psi = 0.0;
+        for _ in 0..5_000 {
+            let u = c.update(dt, 1.0, psi, pitch, v_a);
+            psi += dt * params.c1 * v_a * u / pitch.cos();
+        }
+        assert!((psi - 1.0).abs() < 0.01, "{psi}");
+    }
+
+    #[test]
+    fn saturates_and_does_not_wind_up() {
+        let params = HeadingParams::default();
+        let mut c = HeadingController::new(params, 0.0).unwrap();
+        // A kite that does not respond (v_a tiny → saturation), large error for 10 s.
+        for _ in 0..1000 {
+            let u = c.update(0.01, 0.0, 1.0, 0.0, 0.5);
+            assert_eq!(u, -1.0);
+        }
+        // Frozen integral: nothing accumulated while saturated.
+        assert_eq!(c.integral, 0.0);
+        assert!(
+            HeadingController::new(
+                HeadingParams {
+                    tau: -1.0,
+                    ..params
+                },
+                0.0
+            )
+            .is_err()
+        );
+    }
+}

@@ -1,0 +1,160 @@
+//! The open-loop and heading-controlled simulator of issue 4: the plant of [`crate::model`]
+//! in the [`crate::wind::WindField`] of the configuration, integrated by
+//! [`crate::integrate::Integrator`] between control samples (zero-order hold), recorded at
+//! the output rate.
+//!
+//! Cases ([`Case`]): the parked kite (winch held, heading control), reel-out at an imposed
+//! speed (heading control), constant steering (open loop, to identify c1 of the turn-rate
+//! law, SPEC §6). Every run starts from the parked equilibrium
+//! ([`crate::model::parked_state`]) at the requested tether length in the mean wind
+//! (turbulence off) at t = 0.
+
+pub mod cases;
+pub mod record;
+pub mod run;
+
+pub use cases::Case;
+pub use record::Record;
+pub use run::{SimResult, simulate};
+
+use serde::{Deserialize, Serialize};
+
+use crate::config::path_error;
+use crate::control::HeadingParams;
+use crate::error::{Error, Result, check_positive, check_range};
+use crate::integrate::IntegratorOptions;
+
+/// Options of one run (serde with defaults; [`SimOptions::validate`] names bad fields).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SimOptions {
+    /// What to simulate.
+    pub case: Case,
+    /// Simulated time [s], in (0, 3600] (bounded so a run from Python ends in reasonable
+    /// wall time: the GIL is released and Ctrl-C is seen when the run returns).
+    pub duration: f64,
+    /// Control rate [Hz], in (0, 1000] (default 100): controllers run and inputs change at this rate.
+    pub control_rate: f64,
+    /// Output rate [Hz]: the control rate must be an integer multiple of it.
+    pub output_rate: f64,
+    /// Tether segments n; `None` takes `config.tether.segments`.
+    pub segments: Option<usize>,
+    /// Initial (parked) tether length [m], in (0, 5000].
+    pub tether_length: f64,
+    /// Reel-out speed set-point of the reel-out case [m/s], in [−10, 10].
+    pub reel_speed: f64,
+    /// Constant steering input u_s of the steering case [-], in [−1, 1].
+    pub steering: f64,
+    /// Time the steering case flies with heading control before the constant u_s is
+    /// applied [s], ≥ 0 (lets the start settle).
+    pub steering_delay: f64,
+    /// Commanded tangential heading Ψ_t,c of the controlled cases [rad] (0 = zenith).
+    pub heading_command: f64,
+    /// Heading controller parameters.
+    pub heading: HeadingParams,
+    /// Integrator (default ROS34PW2, rtol = atol = 1e-3).
+    pub integrator: IntegratorOptions,
+}
+
+impl Default for SimOptions {
+    fn default() -> Self {
+        Self {
+            case: Case::Parked,
+            duration: 60.0,
+            control_rate: 100.0,
+            output_rate: 20.0,
+            segments: None,
+            tether_length: 100.0,
+            reel_speed: 1.0,
+            steering: 0.0,
+            steering_delay: 2.0,
+            heading_command: 0.0,
+            heading: HeadingParams::default(),
+            integrator: IntegratorOptions::default(),
+        }
+    }
+}
+
+impl SimOptions {
+    /// Parses and validates options from JSON text (unknown fields are errors).
+    pub fn from_json_str(text: &str) -> Result<Self> {
+        let mut de = serde_json::Deserializer::from_str(text);
+        let options: Self = serde_path_to_error::deserialize(&mut de).map_err(path_error)?;
+        options.validate()?;
+        Ok(options)
+    }
+
+    /// Checks every field; errors name the field.
+    pub fn validate(&self) -> Result<()> {
+        check_positive("duration", self.duration, 3600.0)?;
+        check_positive("control_rate", self.control_rate, 1000.0)?;
+        check_positive("output_rate", self.output_rate, self.control_rate)?;
+        let ratio = self.control_rate / self.output_rate;
+        if (ratio - ratio.round()).abs() > 1e-9 * ratio {
+            return Err(Error::config(
+                "output_rate",
+                self.output_rate,
+                format!("a divisor of control_rate = {}", self.control_rate),
+            ));
+        }
+        if let Some(n) = self.segments {
+            let (lo, hi) = crate::model::state::SEGMENTS_RANGE;
+            if !(lo..=hi).contains(&n) {
+                return Err(Error::config("segments", n, format!("in [{lo}, {hi}]")));
+            }
+        }
+        check_positive("tether_length", self.tether_length, 5000.0)?;
+        check_range("reel_speed", self.reel_speed, -10.0, 10.0)?;
+        check_range("steering", self.steering, -1.0, 1.0)?;
+        check_range("steering_delay", self.steering_delay, 0.0, self.duration)?;
+        check_range(
+            "heading_command",
+            self.heading_command,
+            -std::f64::consts::PI,
+            std::f64::consts::PI,
+        )?;
+        self.heading.validate()?;
+        self.integrator.validate()
+    }
+
+    /// Control samples in the run.
+    pub fn control_samples(&self) -> usize {
+        (self.duration * self.control_rate).round() as usize
+    }
+
+    /// Control samples per output sample.
+    pub fn decimation(&self) -> usize {
+        (self.control_rate / self.output_rate).round() as usize
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn field_of(e: Error) -> String {
+        match e {
+            Error::Config { field, .. } => field,
+            other => panic!("not a config error: {other}"),
+        }
+    }
+
+    #[test]
+    fn hostile_options_name_their_field() {
+        let bad = |text: &str| field_of(SimOptions::from_json_str(text).unwrap_err());
+        assert_eq!(bad(r#"{"duration": -1}"#), "duration");
+        assert_eq!(bad(r#"{"segments": 0}"#), "segments");
+        assert_eq!(bad(r#"{"case": "loop"}"#), "case");
+        assert_eq!(bad(r#"{"output_rate": 30}"#), "output_rate");
+        assert_eq!(bad(r#"{"steering": 1.5}"#), "steering");
+        assert_eq!(bad(r#"{"heading": {"c1": 0}}"#), "heading.c1");
+        assert_eq!(bad(r#"{"integrator": {"rtol": -1}}"#), "integrator.rtol");
+        assert!(
+            bad(r#"{"nonsense": 1}"#).contains("nonsense") || bad(r#"{"nonsense": 1}"#) == "config"
+        );
+        let ok = SimOptions::from_json_str(r#"{"case": "reel_out", "duration": 5}"#).unwrap();
+        assert_eq!(ok.case, Case::ReelOut);
+        assert_eq!(ok.control_samples(), 500);
+        assert_eq!(ok.decimation(), 5);
+    }
+}

@@ -1,0 +1,185 @@
+//! Runs of the simulator's cases against independent expectations.
+
+use kitevtol_core::analysis::equilibrium::parking_equilibria;
+use kitevtol_core::analysis::point_kite::PointKite;
+use kitevtol_core::config::WindProfile;
+use kitevtol_core::sim::{Case, SimOptions, simulate};
+use kitevtol_core::{Error, SystemConfig};
+
+/// Constant uniform wind of `v_w` [m/s] (no shear, no turbulence).
+fn steady(v_w: f64) -> SystemConfig {
+    let mut cfg = SystemConfig::default();
+    cfg.wind.w20 = v_w;
+    cfg.wind.profile = WindProfile::Uniform;
+    cfg.wind.turbulence = false;
+    cfg
+}
+
+fn mean(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>() / v.len() as f64
+}
+
+fn std(v: &[f64]) -> f64 {
+    let m = mean(v);
+    (v.iter().map(|a| (a - m).powi(2)).sum::<f64>() / v.len() as f64).sqrt()
+}
+
+#[test]
+fn parked_kite_settles_near_the_point_kite_elevation() {
+    let cfg = steady(8.0);
+    let options = SimOptions {
+        duration: 40.0,
+        ..SimOptions::default()
+    };
+    let r = simulate(&cfg, &options).unwrap();
+    let rec = &r.record;
+    let last = rec.len() - 20 * 20; // the last 20 s at 20 Hz
+    let beta = mean(&rec.elevation[last..]);
+    let pitch = mean(&rec.pitch[last..]);
+    let psi_max = rec.heading[last..]
+        .iter()
+        .fold(0.0f64, |m, a| m.max(a.abs()));
+    let point = parking_equilibria(&PointKite::new(&cfg).unwrap(), 8.0, pitch).unwrap();
+    let beta_point = point.last().unwrap().elevation;
+    eprintln!(
+        "parked 8 m/s: beta {:.3} deg (std {:.2e} deg), pitch {:.3} deg, point kite at this pitch \
+         {:.3} deg, |heading| max {:.2e} deg, force {:.1} N, rtf {:.0}",
+        beta.to_degrees(),
+        std(&rec.elevation[last..]).to_degrees(),
+        pitch.to_degrees(),
+        beta_point.to_degrees(),
+        psi_max.to_degrees(),
+        rec.winch_force.last().unwrap(),
+        r.real_time_factor
+    );
+    // Settled: the elevation varies by less than 0.05° over the last 20 s (constant wind; the
+    // start is the static equilibrium, so only integration noise and the controller move it).
+    assert!(std(&rec.elevation[last..]) < 0.05f64.to_radians());
+    // Within a few degrees of the point kite of SPEC §2 at the settled pitch: the plant
+    // author measured 67.2° vs 65.8°; the models differ (KCU, plates, tether weight/drag).
+    assert!((beta - beta_point).abs() < 3f64.to_radians());
+    // Heading held at the command 0 within 0.5° (no disturbance in constant wind).
+    assert!(psi_max < 0.5f64.to_radians());
+}
+
+#[test]
+fn reel_out_tracks_the_imposed_speed() {
+    let cfg = steady(10.0);
+    let options = SimOptions {
+        case: Case::ReelOut,
+        duration: 20.0,
+        reel_speed: 1.0,
+        ..SimOptions::default()
+    };
+    let r = simulate(&cfg, &options).unwrap();
+    let rec = &r.record;
+    // After the ramp (≤ 1 s: 4 m/s² limit and the 20 1/s speed loop) the reel speed is the
+    // set-point within 1e-3 m/s and the length grows at that rate: from t = 5 s to 20 s by
+    // 15 m within 1 cm (the speed loop is exact once the ramp is over, README "Plant model").
+    let i5 = 5 * 20;
+    let worst = rec.reel_speed[i5..]
+        .iter()
+        .fold(0.0f64, |m, v| m.max((v - 1.0).abs()));
+    let grown = rec.tether_length.last().unwrap() - rec.tether_length[i5];
+    eprintln!(
+        "reel-out 1 m/s: worst speed error {worst:.2e} m/s, growth {grown:.4} m in 15 s, final \
+         elevation {:.2} deg, force {:.0} N",
+        rec.elevation.last().unwrap().to_degrees(),
+        rec.winch_force.last().unwrap()
+    );
+    assert!(worst < 1e-3);
+    assert!((grown - 15.0).abs() < 0.01);
+    // The kite keeps flying: heading within 2° of zenith.
+    assert!(rec.heading.iter().all(|h| h.abs() < 2f64.to_radians()));
+}
+
+#[test]
+fn same_seed_same_bits_other_seed_other_run() {
+    let cfg = SystemConfig::default(); // shear + turbulence
+    let options = SimOptions {
+        duration: 5.0,
+        ..SimOptions::default()
+    };
+    let a = simulate(&cfg, &options).unwrap().record;
+    let b = simulate(&cfg, &options).unwrap().record;
+    assert_eq!(a, b); // bit for bit, every column
+    let mut other = cfg.clone();
+    other.wind.seed = 1;
+    let c = simulate(&other, &options).unwrap().record;
+    assert_ne!(a.positions, c.positions);
+    assert!(
+        a.elevation
+            .iter()
+            .zip(&c.elevation)
+            .any(|(x, y)| (x - y).abs() > 1e-6)
+    );
+}
+
+#[test]
+fn bad_inputs_are_config_errors() {
+    let cfg = steady(8.0);
+    let field = |o: SimOptions, c: &SystemConfig| match simulate(c, &o) {
+        Err(Error::Config { field, .. }) => field,
+        other => panic!("expected a config error, got {other:?}"),
+    };
+    let d = SimOptions::default;
+    assert_eq!(
+        field(
+            SimOptions {
+                duration: -1.0,
+                ..d()
+            },
+            &cfg
+        ),
+        "duration"
+    );
+    assert_eq!(
+        field(
+            SimOptions {
+                segments: Some(0),
+                ..d()
+            },
+            &cfg
+        ),
+        "segments"
+    );
+    assert_eq!(
+        field(
+            SimOptions {
+                tether_length: f64::NAN,
+                ..d()
+            },
+            &cfg
+        ),
+        "tether_length"
+    );
+    let mut nan = cfg.clone();
+    nan.wind.w20 = f64::NAN;
+    assert_eq!(field(d(), &nan), "wind.w20");
+}
+
+#[test]
+fn heading_controller_holds_the_kite_in_turbulence() {
+    // Shear + Dryden turbulence at W20 = 8 m/s (the default system): open loop the heading
+    // diverges (README "Plant model": ×1.56 per 2 s); under control it stays near zenith.
+    let cfg = SystemConfig::default();
+    let options = SimOptions {
+        duration: 30.0,
+        ..SimOptions::default()
+    };
+    let r = simulate(&cfg, &options).unwrap();
+    let rec = &r.record;
+    let worst = rec.heading.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+    let rms = (rec.heading.iter().map(|h| h * h).sum::<f64>() / rec.len() as f64).sqrt();
+    eprintln!(
+        "turbulent parked 30 s: |heading| max {:.2} deg, rms {:.2} deg, elevation {:.2} ± {:.2} deg, \
+         steering rms {:.3}",
+        worst.to_degrees(),
+        rms.to_degrees(),
+        mean(&rec.elevation).to_degrees(),
+        std(&rec.elevation).to_degrees(),
+        (rec.steering.iter().map(|u| u * u).sum::<f64>() / rec.len() as f64).sqrt()
+    );
+    // Within 10° of the command throughout (open loop it reaches > 90° in 30 s).
+    assert!(worst < 10f64.to_radians());
+}

@@ -1,0 +1,3 @@
+//! The simulator: parked kite under heading control, reel-out, steering (c1), determinism.
+
+mod cases;

@@ -9,6 +9,7 @@ throughout the API.
 from __future__ import annotations
 
 from . import _core, analysis, model, wind
+from .sim import SimulationResult, simulate
 from .config import (
     DroneConfig,
     EnvironmentConfig,
@@ -34,9 +35,11 @@ __all__ = [
     "NoSolutionError",
     "PolarConfig",
     "SimulationError",
+    "SimulationResult",
     "SystemConfig",
     "TetherConfig",
     "WinchConfig",
     "WindConfig",
     "__version__",
+    "simulate",
 ]

@@ -6,6 +6,7 @@ mod config;
 mod errors;
 mod wind;
 mod plant;
+mod sim;
 
 #[pyo3::pymodule]
 mod _core {
@@ -29,6 +30,9 @@ mod _core {
 
     #[pymodule_export]
     use crate::plant::Plant;
+
+    #[pymodule_export]
+    use crate::sim::simulate;
 
     #[pymodule_init]
     fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -22,8 +22,8 @@ use crate::error::{Result, check_positive, check_range};
 #[serde(default, deny_unknown_fields)]
 pub struct HeadingParams {
     /// Turn-rate coefficient c1 [rad/m] of our four-point kite, identified with the steering
-    /// case (README "## Simulation": 0.096-0.10 rad/m at 8-10 m/s; published values for the
-    /// real kite 0.0613 and 0.0786 rad/m).
+    /// case (README "## Simulation": 0.147-0.155 rad/m at 8-10 m/s, default 0.15; published
+    /// values for the real kite 0.0613 and 0.0786 rad/m).
     pub c1: f64,
     /// Proportional gain k_p [1/s] (default 1.5: above the ≈ 0.22 1/s open-loop growth rate
     /// of the parked kite's heading, below the ≈ 4 1/s where the roll lag of the four-point
@@ -41,7 +41,7 @@ pub struct HeadingParams {
 impl Default for HeadingParams {
     fn default() -> Self {
         Self {
-            c1: 0.098,
+            c1: 0.15,
             kp: 1.5,
             ki: 0.3,
             tau: 1.0,

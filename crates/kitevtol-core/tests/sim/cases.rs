@@ -183,3 +183,49 @@ fn heading_controller_holds_the_kite_in_turbulence() {
     // Within 10° of the command throughout (open loop it reaches > 90° in 30 s).
     assert!(worst < 10f64.to_radians());
 }
+
+/// c1 of the turn-rate law Ψ̇_t cos Θ_t = c1 v_a u_s (SPEC §6, reference/kps4.md §5) from the
+/// steering case: mean of Ψ̇ cos Θ/(v_a u_s) over 0.5-1.5 s after the step in u_s (the first
+/// 0.5 s is the roll-in of the four-point kite; later the gravity term grows with Ψ_t).
+fn identify_c1(v_w: f64, u_s: f64) -> f64 {
+    let cfg = steady(v_w);
+    let delay = 2.0;
+    let options = SimOptions {
+        case: Case::Steering,
+        duration: delay + 1.6,
+        steering: u_s,
+        steering_delay: delay,
+        ..SimOptions::default()
+    };
+    let rec = simulate(&cfg, &options).unwrap().record;
+    let samples: Vec<f64> = (1..rec.len() - 1)
+        .filter(|&i| rec.t[i] >= delay + 0.5 && rec.t[i] <= delay + 1.5)
+        .map(|i| {
+            let rate = (rec.heading[i + 1] - rec.heading[i - 1]) / (rec.t[i + 1] - rec.t[i - 1]);
+            rate * rec.pitch[i].cos() / (rec.apparent_wind_speed[i] * u_s)
+        })
+        .collect();
+    mean(&samples)
+}
+
+#[test]
+fn steering_turns_the_kite_and_c1_is_consistent() {
+    let mut all = Vec::new();
+    for v_w in [8.0, 10.0] {
+        for u_s in [0.05, 0.1, 0.2, -0.1] {
+            let c1 = identify_c1(v_w, u_s);
+            eprintln!("c1 at v_w = {v_w} m/s, u_s = {u_s}: {c1:.4} rad/m");
+            all.push(c1);
+        }
+    }
+    let (lo, hi) = all
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(a, b), &c| (a.min(c), b.max(c)));
+    // The kite turns the way it is steered (c1 > 0) and the law is linear in v_a u_s to
+    // 10 % over these inputs and winds (measured 0.147-0.155 rad/m; the remaining spread is
+    // the roll-in and the gravity term). The controller's default c1 lies in the range.
+    assert!(lo > 0.0);
+    assert!(hi / lo < 1.1, "{all:?}");
+    let c1 = kitevtol_core::control::HeadingParams::default().c1;
+    assert!(lo <= c1 * 1.05 && c1 <= hi * 1.05);
+}

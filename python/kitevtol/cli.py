@@ -83,6 +83,40 @@ def analyze_cmd(out_dir: str, as_json: bool, config_path: str | None, no_figures
             click.echo(f"wrote {path}")
 
 
+@cli.command("simulate")
+@click.argument("case", type=click.Choice(["parked", "reel-out", "steering"]))
+@click.option("--duration", type=float, default=60.0, show_default=True, help="Simulated time [s].")
+@click.option("--w20", type=float, default=None, help="Mean wind at 20 ft [m/s] (default: the configuration's).")
+@click.option("--seed", type=int, default=None, help="Turbulence seed (default: the configuration's).")
+@click.option("--reel-speed", type=float, default=1.0, show_default=True, help="Reel-out speed [m/s] (reel-out).")
+@click.option("--steering", type=float, default=0.1, show_default=True, help="Constant u_s (steering).")
+@click.option("--config", "config_path", type=click.Path(exists=True, dir_okay=False), help="System configuration (TOML).")
+@click.option("--json", "as_json", is_flag=True, help="Print the summary as JSON (radians, SI units).")
+def simulate_cmd(case: str, duration: float, w20: float | None, seed: int | None, reel_speed: float, steering: float, config_path: str | None, as_json: bool) -> None:
+    """Simulate the parked kite (heading control), reel-out at an imposed speed, or constant
+    steering, and print the final state and the speed of the run."""
+    import json
+    import math
+
+    from .sim import simulate
+
+    cfg = SystemConfig.from_toml(config_path) if config_path else SystemConfig.default()
+    result = simulate(case, duration=duration, config=cfg, w20=w20, seed=seed, reel_speed=reel_speed, steering=steering)
+    summary = result.summary()
+    if as_json:
+        click.echo(json.dumps(summary, indent=2))
+        return
+    deg = {"elevation", "pitch", "heading"}
+    units = {"wind_speed_at_kite": "m/s", "winch_force": "N", "tether_length": "m", "reel_speed": "m/s", "wall_time": "s", "duration": "s"}
+    for key, value in summary.items():
+        if key in deg:
+            click.echo(f"{key:>20}: {math.degrees(value):10.3f} deg")
+        elif isinstance(value, str):
+            click.echo(f"{key:>20}: {value}")
+        else:
+            click.echo(f"{key:>20}: {value:10.4g} {units.get(key, '')}".rstrip())
+
+
 def main() -> None:
     """Entry point: runs the command group, turning kitevtol errors into a one-line message."""
     try:

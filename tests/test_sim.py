@@ -1,0 +1,102 @@
+"""kitevtol.simulate: parked kite vs the steady-state toolkit, reel-out tracking, steering
+(c1), determinism, hostile inputs, CLI JSON."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+import kitevtol
+from kitevtol import analysis
+from kitevtol.cli import cli
+from kitevtol.sim import identify_c1
+
+
+def steady(v_w: float) -> kitevtol.SystemConfig:
+    return kitevtol.SystemConfig.default().replace(wind={"w20": v_w, "profile": "uniform", "turbulence": False})
+
+
+def test_parked_kite_settles_at_the_toolkit_elevation() -> None:
+    r = kitevtol.simulate("parked", duration=30.0, config=steady(8.0))
+    last = r.t >= r.t[-1] - 20.0
+    beta, pitch = r.elevation[last].mean(), r.pitch[last].mean()
+    # Constant wind, static start: the last 20 s vary by less than 0.05°.
+    assert r.elevation[last].std() < math.radians(0.05)
+    point = analysis.parking_elevations(float(r.wind_speed_at_kite[-1]), float(pitch))[-1]
+    # The four-point kite (KCU, side plates, tether weight and drag) parks within 3° of the
+    # point kite at its own settled pitch (measured 67.17° vs 65.76°, Θ_t = −12.5°).
+    assert abs(beta - point) < math.radians(3.0)
+    assert -0.25 < pitch < -0.15
+    assert np.abs(r.heading).max() < math.radians(0.5)
+    assert r.positions.shape == (len(r.t), 11, 3) and r.point_names[7] == "top"
+    top = r.point("top")
+    # The recorded elevation is that of the recorded top point B (exact geometry).
+    np.testing.assert_allclose(np.arcsin(top[:, 2] / np.linalg.norm(top, axis=1)), r.elevation, atol=1e-12)
+
+
+def test_reel_out_tracks_one_metre_per_second() -> None:
+    r = kitevtol.simulate("reel-out", duration=15.0, config=steady(10.0), reel_speed=1.0)
+    after = r.t >= 5.0
+    # Speed loop exact after the ≤ 1 s ramp: 1 m/s within 1e-3, length +10 m within 1 cm.
+    assert np.abs(r.reel_speed[after] - 1.0).max() < 1e-3
+    assert abs((r.tether_length[-1] - r.tether_length[after][0]) - 10.0) < 0.01
+
+
+def test_steering_identifies_a_consistent_c1() -> None:
+    values = []
+    for u_s in (0.1, 0.2):
+        r = kitevtol.simulate("steering", duration=3.6, config=steady(8.0), steering=u_s, steering_delay=2.0)
+        assert r.heading[-1] * u_s > 0  # turns the way it is steered
+        values.append(identify_c1(r, 2.5, 3.5))
+    # Linear in u_s to 5 % (Rust test: 0.147-0.155 rad/m over 8-10 m/s, ±0.05-0.2).
+    assert abs(values[0] - values[1]) < 0.05 * values[0]
+    assert 0.1 < values[0] < 0.2
+
+
+def test_same_seed_same_bits_other_seed_differs() -> None:
+    a = kitevtol.simulate("parked", duration=4.0, seed=7)
+    b = kitevtol.simulate("parked", duration=4.0, seed=7)
+    c = kitevtol.simulate("parked", duration=4.0, seed=8)
+    for name in ("positions", "elevation", "heading", "winch_force", "wind_speed_at_kite"):
+        assert np.array_equal(getattr(a, name), getattr(b, name))
+    assert not np.array_equal(a.positions, c.positions)
+    assert a.metadata["seed"] == 7
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "field"),
+    [
+        ({"duration": -1.0}, "duration"),
+        ({"w20": float("nan")}, "wind.w20"),
+        ({"segments": 0}, "segments"),
+        ({"tether_length": float("inf")}, "tether_length"),
+        ({"steering": 2.0}, "steering"),
+        ({"heading": {"c1": -1.0}}, "heading.c1"),
+        ({"seed": -3}, "seed"),
+    ],
+)
+def test_hostile_inputs_name_the_field(kwargs: dict, field: str) -> None:
+    with pytest.raises(kitevtol.ConfigError) as e:
+        kitevtol.simulate("parked", **kwargs)
+    assert e.value.field == field
+
+
+def test_unknown_case() -> None:
+    with pytest.raises(kitevtol.ConfigError) as e:
+        kitevtol.simulate("loop")
+    assert e.value.field == "case"
+
+
+def test_cli_json_keys_present_and_finite() -> None:
+    out = CliRunner().invoke(cli, ["simulate", "reel-out", "--duration", "3", "--w20", "9", "--seed", "1", "--json"])
+    assert out.exit_code == 0, out.output
+    data = json.loads(out.output)
+    for key in ("elevation", "pitch", "heading", "wind_speed_at_kite", "winch_force", "wall_time", "real_time_factor"):
+        assert math.isfinite(data[key]), key
+    # 3 s of reel-out minus the ramp (1 m/s reached after 0.25 s at 4 m/s²).
+    assert 2.8 < data["tether_length"] - 100.0 < 3.0
+    assert 0.9 < data["elevation"] < 1.45 and data["winch_force"] > 0

@@ -3,8 +3,9 @@
 use serde::{Deserialize, Serialize};
 
 use super::SimOptions;
+use super::sense::Sensed;
 use crate::control::HeadingController;
-use crate::model::{PlantOutputs, WinchInput};
+use crate::model::WinchInput;
 
 /// The simulated cases.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -44,7 +45,7 @@ pub(super) struct CaseControl {
 
 impl CaseControl {
     /// The controller of `options.case`, its heading reference starting at `y.heading`.
-    pub(super) fn new(options: &SimOptions, y: &PlantOutputs) -> crate::Result<Self> {
+    pub(super) fn new(options: &SimOptions, y: &Sensed) -> crate::Result<Self> {
         Ok(Self {
             case: options.case,
             heading: HeadingController::new(options.heading, y.heading)?,
@@ -56,9 +57,9 @@ impl CaseControl {
         })
     }
 
-    /// Inputs for the sample [t, t + dt) from the outputs `y` at t.
-    pub(super) fn update(&mut self, t: f64, y: &PlantOutputs) -> (WinchInput, f64) {
-        let v_a = y.apparent_wind.norm();
+    /// Inputs for the sample [t, t + dt) from the measurements `y` at t.
+    pub(super) fn update(&mut self, t: f64, y: &Sensed) -> (WinchInput, f64) {
+        let v_a = y.apparent_speed;
         let winch = match self.case {
             Case::ReelOut => WinchInput::Speed(self.reel_speed),
             Case::Parked | Case::Steering => WinchInput::Speed(0.0),

@@ -12,6 +12,7 @@
 pub mod cases;
 pub mod record;
 pub mod run;
+pub mod sense;
 
 pub use cases::Case;
 pub use record::Record;

@@ -5,6 +5,7 @@ use std::time::Instant;
 use super::SimOptions;
 use super::cases::CaseControl;
 use super::record::Record;
+use super::sense::sense;
 use crate::config::SystemConfig;
 use crate::error::{Error, Result};
 use crate::integrate::{Events, Integrator, Stats};
@@ -65,21 +66,23 @@ pub fn simulate(config: &SystemConfig, options: &SimOptions) -> Result<SimResult
     let dt = 1.0 / options.control_rate;
     let npos = 3 * lay.points();
     let mut record = Record::with_capacity(n / decimation + 1, lay.points());
-    let mut y = plant.outputs(0.0, &x0);
-    let mut control = CaseControl::new(options, &y)?;
+    let mut control = CaseControl::new(options, &sense(&plant, 0.0, &x0))?;
     let kite_wind =
         |t: f64, y: &crate::model::PlantOutputs| wind.velocity(&y.kite_position, t).norm();
     for k in 0..n {
         let t = k as f64 * dt;
-        let (winch, steering) = control.update(t, &y);
+        let (winch, steering) = control.update(t, &sense(&plant, t, integrator.x()));
         plant.inputs.winch = winch;
         plant.inputs.kite.steering = steering;
         if k == 0 {
+            // The first sample, with the inputs of the first control interval.
+            let y = plant.outputs(0.0, &x0);
+            let w = kite_wind(0.0, &y);
             record.push(
                 0.0,
                 &x0[..npos],
                 &y,
-                kite_wind(0.0, &y),
+                w,
                 steering,
                 control.heading_reference(),
             );
@@ -89,8 +92,8 @@ pub fn simulate(config: &SystemConfig, options: &SimOptions) -> Result<SimResult
         integrator.advance_to(&plant, t_next, &mut events)?;
         let x = integrator.x();
         check_state(t_next, x, &plant)?;
-        y = plant.outputs(t_next, x);
         if (k + 1) % decimation == 0 {
+            let y = plant.outputs(t_next, x);
             let w = kite_wind(t_next, &y);
             record.push(
                 t_next,

@@ -1,0 +1,101 @@
+"""Real-time factors of kitevtol.simulate and the ratio against SciPy.
+
+(a) the parked kite (heading control) and (b) reel-out at 1 m/s, both in the default wind
+(shear + Dryden turbulence, W20 = 8 m/s), 6 segments, 100 s simulated, 20 Hz output, one
+thread; at the default control rate (100 Hz) and at 20 Hz. Best of `--repeat` runs (wall
+time of the integration loop, the wind field and the initial state excluded and shown apart).
+
+SciPy: `solve_ivp(method="BDF")` on the independent NumPy right-hand side
+(tests/numpy_plant.py, uniform wind only) from the same parked state in uniform 10 m/s wind,
+reel-out at 1 m/s, u_s = 0, rtol = atol = 1e-3 (our default tolerances), over a shorter span
+(`--scipy-span`, default 2 s) extrapolated per simulated second, once as one call and once
+as a 20 Hz zero-order-hold loop; compared with kitevtol's reel-out run in the same uniform
+wind (no turbulence: the NumPy RHS has only uniform wind) at 20 Hz control.
+
+    RAYON_NUM_THREADS=1 python benches/realtime.py
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import pathlib
+import sys
+import time
+
+os.environ.setdefault("RAYON_NUM_THREADS", "1")
+
+import numpy as np  # noqa: E402
+from scipy.integrate import solve_ivp  # noqa: E402
+
+import kitevtol  # noqa: E402
+from kitevtol.model import Plant  # noqa: E402
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests"))
+from numpy_plant import NumpyPlant  # noqa: E402
+
+
+def best(repeat: int, **kwargs) -> kitevtol.SimulationResult:
+    runs = [kitevtol.simulate(**kwargs) for _ in range(repeat)]
+    return min(runs, key=lambda r: r.metadata["wall_time"])
+
+
+def line(label: str, r: kitevtol.SimulationResult) -> str:
+    m = r.metadata
+    return (
+        f"{label:<44} wall {m['wall_time'] * 1e3:8.1f} ms  setup {m['setup_time'] * 1e3:6.1f} ms  "
+        f"RTF {m['real_time_factor']:7.0f}x  steps {m['accepted_steps']:6d}  rhs {m['rhs_calls']:7d}"
+    )
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--scipy-span", type=float, default=2.0)
+    args = ap.parse_args()
+    common = dict(duration=100.0, segments=6, output_rate=20.0)
+    print(f"RAYON_NUM_THREADS={os.environ['RAYON_NUM_THREADS']}, 6 segments, 100 s, 20 Hz output, wind: default (shear + turbulence, W20 = 8 m/s)")
+    for rate in (100.0, 20.0):
+        print(line(f"(a) parked, control {rate:g} Hz", best(args.repeat, case="parked", control_rate=rate, **common)))
+        print(line(f"(b) reel-out 1 m/s, control {rate:g} Hz", best(args.repeat, case="reel_out", reel_speed=1.0, control_rate=rate, **common)))
+
+    v_w = 10.0
+    cfg = kitevtol.SystemConfig.default().replace(wind={"w20": v_w, "profile": "uniform", "turbulence": False})
+    ours = best(args.repeat, case="reel_out", reel_speed=1.0, config=cfg, control_rate=20.0, **common)
+    print(line(f"reel-out 1 m/s, uniform {v_w:g} m/s, control 20 Hz", ours))
+    plant = Plant(cfg, segments=6, wind=(v_w, 0.0, 0.0))
+    x0 = plant.parked_state(100.0).state
+    ref = NumpyPlant(cfg, 6, np.array([v_w, 0.0, 0.0]), plant.derived())
+    inp = dict(steering=0.0, depower=0.0, thrust=[0.0, 0.0, 0.0], disturbance=[0.0, 0.0, 0.0], link_attached=False, winch_speed=1.0, winch_torque=None)
+    calls = [0]
+
+    def f(_t: float, x: np.ndarray) -> np.ndarray:
+        calls[0] += 1
+        return ref.rhs(x, inp)
+
+    span, dt = args.scipy_span, 1.0 / 20.0
+    per_s_ours = ours.metadata["wall_time"] / 100.0
+    # One call over the span (no control loop; u_s = 0 is safe for a few seconds).
+    start = time.perf_counter()
+    sol = solve_ivp(f, (0.0, span), x0, method="BDF", rtol=1e-3, atol=1e-3, t_eval=np.arange(0.0, span + 1e-9, dt))
+    wall = time.perf_counter() - start
+    print(
+        f"SciPy BDF, one call over {span:g} s: wall {wall:.2f} s = {wall / span:.3f} s per simulated s "
+        f"(RTF {span / wall:.1f}x), {calls[0]} RHS calls, {sol.njev} Jacobians; ratio SciPy / kitevtol {wall / span / per_s_ours:.0f}x"
+    )
+    # A 20 Hz zero-order-hold loop as a controlled simulation needs: one call per sample.
+    calls[0] = 0
+    x, start = x0.copy(), time.perf_counter()
+    for k in range(int(round(span / dt))):
+        x = solve_ivp(f, (k * dt, (k + 1) * dt), x, method="BDF", rtol=1e-3, atol=1e-3).y[:, -1]
+    wall_loop = time.perf_counter() - start
+    print(
+        f"SciPy BDF, 20 Hz ZOH loop over {span:g} s: wall {wall_loop:.2f} s = {wall_loop / span:.3f} s per simulated s, "
+        f"{calls[0]} RHS calls; ratio SciPy / kitevtol {wall_loop / span / per_s_ours:.0f}x"
+    )
+    grown = (x[-2] - x0[-2]) * ref.r
+    print(f"check: SciPy final reel speed {x[-1] * ref.r:.4f} m/s, length grown {grown:.3f} m; kitevtol after {span:g} s: {ours.tether_length[int(span * 20)] - 100.0:.3f} m")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,64 @@
+//! What the heading controller senses at each control sample, computed from the state
+//! alone (no right-hand side evaluation): heading Ψ_t and pitch Θ_t of the kite (eq. 50,
+//! from the particles as in [`crate::model::PlantOutputs`]) and the apparent wind speed at B.
+
+use crate::frames::{body_axes, elevation_azimuth, m_wb, m_wt, tangential_euler};
+use crate::model::Plant;
+use crate::model::state::read3;
+use crate::wind::Wind;
+
+/// The controller's measurements.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sensed {
+    /// Tangential heading Ψ_t [rad].
+    pub heading: f64,
+    /// Pitch Θ_t [rad].
+    pub pitch: f64,
+    /// Apparent wind speed at the kite top B [m/s].
+    pub apparent_speed: f64,
+}
+
+/// Measurements at time `t` [s] for state `x`; the same numbers as `plant.outputs(t, x)`
+/// at the cost of one wind query instead of a right-hand side.
+pub fn sense<W: Wind>(plant: &Plant<W>, t: f64, x: &[f64]) -> Sensed {
+    let lay = plant.layout();
+    let b = read3(x, lay.pos(lay.top()));
+    let (elevation, azimuth) = elevation_azimuth(&b);
+    let axes = body_axes(
+        &b,
+        &read3(x, lay.pos(lay.left())),
+        &read3(x, lay.pos(lay.right())),
+    );
+    let (_, pitch, heading) = tangential_euler(&m_wb(&axes).transpose(), &m_wt(elevation, azimuth));
+    let va = plant.wind.velocity(&b, t) - read3(x, lay.vel(lay.top()));
+    Sensed {
+        heading,
+        pitch,
+        apparent_speed: va.norm(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::SystemConfig;
+    use crate::model::{PlantOptions, PlantParams, parked_state};
+    use crate::wind::UniformWind;
+    use nalgebra::Vector3;
+
+    #[test]
+    fn agrees_with_the_plant_outputs_bit_for_bit() {
+        let cfg = SystemConfig::default();
+        let params = PlantParams::new(&cfg, 6, PlantOptions::default()).unwrap();
+        let plant = Plant::new(params, UniformWind(Vector3::new(9.0, 1.0, 0.0)));
+        let mut x = parked_state(&plant, 80.0).unwrap().state;
+        let lay = plant.layout();
+        x[lay.vel(lay.top())] += 0.7; // a moving, turned kite
+        x[lay.pos(lay.right()) + 2] += 0.2;
+        let y = plant.outputs(1.0, &x);
+        let s = sense(&plant, 1.0, &x);
+        assert_eq!(s.heading, y.heading);
+        assert_eq!(s.pitch, y.pitch);
+        assert_eq!(s.apparent_speed, y.apparent_wind.norm());
+    }
+}

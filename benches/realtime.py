@@ -2,7 +2,7 @@
 
 (a) the parked kite (heading control) and (b) reel-out at 1 m/s, both in the default wind
 (shear + Dryden turbulence, W20 = 8 m/s), 6 segments, 100 s simulated, 20 Hz output, one
-thread; at the default control rate (100 Hz) and at 20 Hz. Best of `--repeat` runs (wall
+thread; at the default control rate (20 Hz) and at 100 Hz. Best of `--repeat` runs (wall
 time of the integration loop, the wind field and the initial state excluded and shown apart).
 
 SciPy: `solve_ivp(method="BDF")` on the independent NumPy right-hand side
@@ -55,7 +55,7 @@ def main() -> None:
     args = ap.parse_args()
     common = dict(duration=100.0, segments=6, output_rate=20.0)
     print(f"RAYON_NUM_THREADS={os.environ['RAYON_NUM_THREADS']}, 6 segments, 100 s, 20 Hz output, wind: default (shear + turbulence, W20 = 8 m/s)")
-    for rate in (100.0, 20.0):
+    for rate in (20.0, 100.0):
         print(line(f"(a) parked, control {rate:g} Hz", best(args.repeat, case="parked", control_rate=rate, **common)))
         print(line(f"(b) reel-out 1 m/s, control {rate:g} Hz", best(args.repeat, case="reel_out", reel_speed=1.0, control_rate=rate, **common)))
 

@@ -100,3 +100,16 @@ def test_cli_json_keys_present_and_finite() -> None:
     # 3 s of reel-out minus the ramp (1 m/s reached after 0.25 s at 4 m/s²).
     assert 2.8 < data["tether_length"] - 100.0 < 3.0
     assert 0.9 < data["elevation"] < 1.45 and data["winch_force"] > 0
+
+
+def test_simulation_figure_draws_the_recorded_path() -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from kitevtol import plot
+
+    r = kitevtol.simulate("reel_out", duration=2.0, config=steady(10.0))
+    fig = plot.simulation(r)
+    path = fig.axes[-1].lines[0]
+    # The x-z panel's first line is B's path, exactly the recorded positions.
+    np.testing.assert_array_equal(path.get_ydata(), r.point("top")[:, 2])

@@ -112,7 +112,7 @@ def simulate(
     steering_delay: float = 2.0,
     heading_command: float = 0.0,
     segments: int | None = None,
-    control_rate: float = 100.0,
+    control_rate: float = 20.0,
     output_rate: float = 20.0,
     turbulence: bool | None = None,
     heading: dict[str, float] | None = None,

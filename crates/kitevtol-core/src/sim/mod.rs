@@ -34,7 +34,10 @@ pub struct SimOptions {
     /// Simulated time [s], in (0, 3600] (bounded so a run from Python ends in reasonable
     /// wall time: the GIL is released and Ctrl-C is seen when the run returns).
     pub duration: f64,
-    /// Control rate [Hz], in (0, 1000] (default 100): controllers run and inputs change at this rate.
+    /// Control rate [Hz], in (0, 1000] (default 20): controllers run and inputs change at this
+    /// rate. The heading loop's bandwidth is ≈ k_p = 1.5 rad/s (0.24 Hz); parked in turbulence
+    /// for 60 s, 20, 50 and 100 Hz hold |Ψ_t| ≤ 1.38, 1.37, 1.37° (README "## Simulation"),
+    /// while each control sample ends an integrator step (20 Hz: 1.9× faster than 100 Hz).
     pub control_rate: f64,
     /// Output rate [Hz]: the control rate must be an integer multiple of it.
     pub output_rate: f64,
@@ -62,7 +65,7 @@ impl Default for SimOptions {
         Self {
             case: Case::Parked,
             duration: 60.0,
-            control_rate: 100.0,
+            control_rate: 20.0,
             output_rate: 20.0,
             segments: None,
             tether_length: 100.0,
@@ -147,6 +150,7 @@ mod tests {
         assert_eq!(bad(r#"{"segments": 0}"#), "segments");
         assert_eq!(bad(r#"{"case": "loop"}"#), "case");
         assert_eq!(bad(r#"{"output_rate": 30}"#), "output_rate");
+        assert_eq!(bad(r#"{"control_rate": 50, "output_rate": 20}"#), "output_rate");
         assert_eq!(bad(r#"{"steering": 1.5}"#), "steering");
         assert_eq!(bad(r#"{"heading": {"c1": 0}}"#), "heading.c1");
         assert_eq!(bad(r#"{"integrator": {"rtol": -1}}"#), "integrator.rtol");
@@ -155,7 +159,7 @@ mod tests {
         );
         let ok = SimOptions::from_json_str(r#"{"case": "reel_out", "duration": 5}"#).unwrap();
         assert_eq!(ok.case, Case::ReelOut);
-        assert_eq!(ok.control_samples(), 500);
-        assert_eq!(ok.decimation(), 5);
+        assert_eq!(ok.control_samples(), 100);
+        assert_eq!(ok.decimation(), 1);
     }
 }

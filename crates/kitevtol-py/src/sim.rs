@@ -7,8 +7,8 @@
 
 use crate::config::parse;
 use crate::errors::{detached, to_py};
-use kitevtol_core::sim::{SimOptions, simulate as run};
 use kitevtol_core::Error;
+use kitevtol_core::sim::{SimOptions, simulate as run};
 use numpy::ndarray::Array3;
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
@@ -32,8 +32,8 @@ pub fn simulate<'py>(
         out.set_item(name, PyArray1::from_slice(py, column))?;
     }
     let points = result.point_names.len();
-    let positions = Array3::from_shape_vec((rec.len(), points, 3), rec.positions.clone())
-        .map_err(|e| {
+    let positions =
+        Array3::from_shape_vec((rec.len(), points, 3), rec.positions.clone()).map_err(|e| {
             to_py(Error::Simulation {
                 t: rec.t.last().copied().unwrap_or(0.0),
                 reason: format!("recorded positions have the wrong shape: {e}"),

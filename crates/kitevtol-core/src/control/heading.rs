@@ -149,11 +149,12 @@ mod tests {
         let (dt, v_a, pitch) = (0.001, 10.0, -0.1);
         let mut c = HeadingController::new(params, 0.0).unwrap();
         let mut psi = 0.2; // initial error −0.2 rad
-        for _ in 0..20_000 {
+        for _ in 0..40_000 {
             let u = c.update(dt, 0.0, psi, pitch, v_a);
             psi += dt * params.c1 * v_a * u / pitch.cos();
         }
-        // 20 s ≫ 1/k_p = 0.67 s: the error has died out (well below 1e-4 rad).
+        // Closed-loop error dynamics s² + k_p s + k_i = 0: poles −1.26 and −0.24 1/s; after
+        // 40 s the slow mode has decayed by e^-9.5 (measured 4e-4 rad left after 20 s).
         assert!(psi.abs() < 1e-4, "{psi}");
         // A 1 rad command through the filter: after 5 τ the heading is within 1 % of it
         // (e^-5 = 0.7 % of the step left in the reference, the tracking error is smaller).

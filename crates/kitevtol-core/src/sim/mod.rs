@@ -150,7 +150,10 @@ mod tests {
         assert_eq!(bad(r#"{"segments": 0}"#), "segments");
         assert_eq!(bad(r#"{"case": "loop"}"#), "case");
         assert_eq!(bad(r#"{"output_rate": 30}"#), "output_rate");
-        assert_eq!(bad(r#"{"control_rate": 50, "output_rate": 20}"#), "output_rate");
+        assert_eq!(
+            bad(r#"{"control_rate": 50, "output_rate": 20}"#),
+            "output_rate"
+        );
         assert_eq!(bad(r#"{"steering": 1.5}"#), "steering");
         assert_eq!(bad(r#"{"heading": {"c1": 0}}"#), "heading.c1");
         assert_eq!(bad(r#"{"integrator": {"rtol": -1}}"#), "integrator.rtol");

@@ -9,6 +9,8 @@ import math
 import numpy as np
 import pytest
 from click.testing import CliRunner
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import kitevtol
 from kitevtol import analysis
@@ -122,3 +124,24 @@ def test_heading_control_tolerates_a_wrong_c1(factor: float) -> None:
     # 3.0° over 60 s (correct c1: 1.4°); the bound 5° is far below the open loop's > 90°.
     r = kitevtol.simulate("parked", duration=30.0, heading={"c1": 0.15 * factor})
     assert np.abs(r.heading).max() < math.radians(5.0)
+
+
+@settings(max_examples=15, deadline=None)
+@given(
+    case=st.sampled_from(["parked", "reel_out", "steering"]),
+    w20=st.floats(-5.0, 30.0),
+    tether_length=st.floats(-10.0, 400.0),
+    reel_speed=st.floats(-12.0, 12.0),
+    steering=st.floats(-1.5, 1.5),
+    seed=st.integers(0, 2**32),
+)
+def test_any_input_gives_an_error_or_finite_arrays(case: str, w20: float, tether_length: float, reel_speed: float, steering: float, seed: int) -> None:
+    # Never a panic or NaN output: a named error, or every recorded array finite.
+    try:
+        r = kitevtol.simulate(
+            case, duration=1.0, w20=w20, seed=seed, tether_length=tether_length, reel_speed=reel_speed, steering=steering, steering_delay=0.5
+        )
+    except (kitevtol.ConfigError, kitevtol.NoSolutionError, kitevtol.SimulationError):
+        return
+    for name in ("positions", "elevation", "pitch", "heading", "winch_force", "tether_length", "wind_speed_at_kite"):
+        assert np.isfinite(getattr(r, name)).all(), name

@@ -152,11 +152,11 @@ def simulate(
         options["heading"] = dict(heading)
     if integrator:
         options["integrator"] = dict(integrator)
-    # JSON has no NaN: send non-finite numbers as text so the engine names the field.
-    text = json.dumps({k: (repr(v) if isinstance(v, float) and not math.isfinite(v) else v) for k, v in options.items()})
+    # JSON has no NaN or infinity: name a non-finite argument here.
     for key in ("duration", "control_rate", "output_rate", "tether_length", "reel_speed", "steering", "steering_delay", "heading_command"):
         if not math.isfinite(options[key]):
-            raise ConfigError(f"invalid {key} = {options[key]}", key, repr(options[key]), "finite")
+            raise ConfigError(f"invalid {key} = {options[key]}: must be finite", key, repr(options[key]), "finite")
+    text = json.dumps(options)
     raw = _core.simulate(cfg.to_json(), text)
     metadata = dict(raw.pop("metadata"))
     metadata.update(seed=cfg.wind.seed, w20=cfg.wind.w20, turbulence=cfg.wind.turbulence, options=options, config=cfg)

@@ -229,3 +229,23 @@ fn steering_turns_the_kite_and_c1_is_consistent() {
     let c1 = kitevtol_core::control::HeadingParams::default().c1;
     assert!(lo <= c1 * 1.05 && c1 <= hi * 1.05);
 }
+
+#[test]
+fn full_steering_crashes_into_a_simulation_error() {
+    // u_s = 1 open loop turns the kite through the wind window into the ground (uniform
+    // 8 m/s; measured: the left tip touches z = 0 at t = 31.6 s). The run must stop there
+    // with the time and the reason, not return NaN or a kite below ground.
+    let options = SimOptions {
+        case: Case::Steering,
+        duration: 60.0,
+        steering: 1.0,
+        ..SimOptions::default()
+    };
+    match simulate(&steady(8.0), &options) {
+        Err(Error::Simulation { t, reason }) => {
+            assert!(t > 2.0 && t < 60.0, "{t}");
+            assert!(reason.contains("ground"), "{reason}");
+        }
+        other => panic!("expected a simulation error, got {other:?}"),
+    }
+}

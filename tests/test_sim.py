@@ -145,3 +145,15 @@ def test_any_input_gives_an_error_or_finite_arrays(case: str, w20: float, tether
         return
     for name in ("positions", "elevation", "pitch", "heading", "winch_force", "tether_length", "wind_speed_at_kite"):
         assert np.isfinite(getattr(r, name)).all(), name
+
+
+def test_hover_drone_carries_the_kite_in_calm_air() -> None:
+    r = kitevtol.simulate("hover", duration=20.0, config=steady(0.0), tether_length=100.0, hover_height=30.0)
+    drone = r.point("drone")
+    # Position hold: within 0.3 m of the start after 20 s (measured 0.16 m; the hanging kite
+    # still swings, Rust test: 0.09 m at 30 s).
+    assert np.linalg.norm(drone[-1] - drone[0]) < 0.3
+    cfg = r.metadata["config"]
+    kite_weight = (cfg.kite.mass + cfg.kite.kcu_mass) * cfg.environment.gravity
+    # The link carries the kite and KCU (143.3 N) plus a little of the hanging tether.
+    assert kite_weight < r.link_force[-1] < 1.05 * kite_weight

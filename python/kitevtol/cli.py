@@ -84,7 +84,7 @@ def analyze_cmd(out_dir: str, as_json: bool, config_path: str | None, no_figures
 
 
 @cli.command("simulate")
-@click.argument("case", type=click.Choice(["parked", "reel-out", "steering"]))
+@click.argument("case", type=click.Choice(["parked", "reel-out", "steering", "hover"]))
 @click.option("--duration", type=float, default=60.0, show_default=True, help="Simulated time [s].")
 @click.option("--w20", type=float, default=None, help="Mean wind at 20 ft [m/s] (default: the configuration's).")
 @click.option("--seed", type=int, default=None, help="Turbulence seed (default: the configuration's).")
@@ -93,8 +93,8 @@ def analyze_cmd(out_dir: str, as_json: bool, config_path: str | None, no_figures
 @click.option("--config", "config_path", type=click.Path(exists=True, dir_okay=False), help="System configuration (TOML).")
 @click.option("--json", "as_json", is_flag=True, help="Print the summary as JSON (radians, SI units).")
 def simulate_cmd(case: str, duration: float, w20: float | None, seed: int | None, reel_speed: float, steering: float, config_path: str | None, as_json: bool) -> None:
-    """Simulate the parked kite (heading control), reel-out at an imposed speed, or constant
-    steering, and print the final state and the speed of the run."""
+    """Simulate the parked kite (heading control), reel-out at an imposed speed, constant
+    steering or the drone hovering with the kite on the link (calm air: --w20 0), and print the final state and the speed of the run."""
     import json
     import math
 

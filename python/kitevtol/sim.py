@@ -7,9 +7,13 @@ x downwind, z up) and metadata. Cases:
 * ``"parked"``: winch held, the kite heading controller (eq. 45-60) holds Ψ_t = 0;
 * ``"reel_out"`` (or ``"reel-out"``): winch speed set-point ``reel_speed``, heading control;
 * ``"steering"``: heading control for ``steering_delay`` seconds, then constant ``steering``
-  u_s, open loop (to identify c1 of the turn-rate law, :func:`identify_c1`).
+  u_s, open loop (to identify c1 of the turn-rate law, :func:`identify_c1`);
+* ``"hover"``: the drone holds its position (PID with gravity and load feed-forward) with
+  the kite hanging on the link below it, the KCU starting at ``hover_height`` and elevation
+  60°, the tether hanging from the held winch (start: the plant's mast solver; it converges
+  for slack tethers, e.g. 100 m at 30 m height in calm air).
 
-Every run starts from the parked equilibrium at ``tether_length`` in the mean wind. The wind
+The other runs start from the parked equilibrium at ``tether_length`` in the mean wind. The wind
 is the configuration's (shear, Dryden turbulence on by default); ``w20`` and ``seed``
 override ``config.wind.w20`` / ``config.wind.seed``. Runs are bounded (duration ≤ 3600 s
 simulated); Ctrl-C is seen when a run returns.
@@ -29,7 +33,7 @@ from . import _core
 from .config import SystemConfig, resolve
 from .errors import ConfigError
 
-CASES = ("parked", "reel_out", "steering")
+CASES = ("parked", "reel_out", "steering", "hover")
 
 Array = npt.NDArray[np.float64]
 
@@ -59,6 +63,8 @@ class SimulationResult:
     tether_length: Array
     reel_speed: Array
     winch_torque: Array
+    thrust: Array
+    """Magnitude of the drone's propulsion force [N]."""
     wind_speed_at_kite: Array
     apparent_wind_speed: Array
     alpha: Array
@@ -111,6 +117,7 @@ def simulate(
     steering: float = 0.0,
     steering_delay: float = 2.0,
     heading_command: float = 0.0,
+    hover_height: float = 30.0,
     segments: int | None = None,
     control_rate: float = 20.0,
     output_rate: float = 20.0,
@@ -147,13 +154,14 @@ def simulate(
         "steering": float(steering),
         "steering_delay": float(steering_delay),
         "heading_command": float(heading_command),
+        "hover_height": float(hover_height),
     }
     if heading:
         options["heading"] = dict(heading)
     if integrator:
         options["integrator"] = dict(integrator)
     # JSON has no NaN or infinity: name a non-finite argument here.
-    for key in ("duration", "control_rate", "output_rate", "tether_length", "reel_speed", "steering", "steering_delay", "heading_command"):
+    for key in ("duration", "control_rate", "output_rate", "tether_length", "reel_speed", "steering", "steering_delay", "heading_command", "hover_height"):
         if not math.isfinite(options[key]):
             raise ConfigError(f"invalid {key} = {options[key]}: must be finite", key, repr(options[key]), "finite")
     text = json.dumps(options)

@@ -5,3 +5,4 @@
 pub mod heading;
 
 pub use heading::{HeadingController, HeadingParams};
+pub mod hover;

@@ -5,7 +5,9 @@ use serde::{Deserialize, Serialize};
 use super::SimOptions;
 use super::sense::Sensed;
 use crate::control::HeadingController;
+use crate::control::hover::DroneHold;
 use crate::model::WinchInput;
+use nalgebra::Vector3;
 
 /// The simulated cases.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -19,6 +21,9 @@ pub enum Case {
     /// Winch held; heading control until `steering_delay`, then the constant `steering`
     /// input, open loop.
     Steering,
+    /// The drone hovers (position hold) with the kite hanging on the link below it, the
+    /// tether hanging from the held winch to the KCU; no steering.
+    Hover,
 }
 
 impl Case {
@@ -28,6 +33,7 @@ impl Case {
             Case::Parked => "parked",
             Case::ReelOut => "reel_out",
             Case::Steering => "steering",
+            Case::Hover => "hover",
         }
     }
 }
@@ -41,11 +47,24 @@ pub(super) struct CaseControl {
     steering: f64,
     steering_delay: f64,
     command: f64,
+    hover: Option<DroneHold>,
+}
+
+/// The inputs a case sets at a control sample.
+pub(super) struct CaseInputs {
+    pub winch: WinchInput,
+    pub steering: f64,
+    pub thrust: Vector3<f64>,
 }
 
 impl CaseControl {
     /// The controller of `options.case`, its heading reference starting at `y.heading`.
-    pub(super) fn new(options: &SimOptions, y: &Sensed) -> crate::Result<Self> {
+    /// `hover` is the drone position hold of the hover case.
+    pub(super) fn new(
+        options: &SimOptions,
+        y: &Sensed,
+        hover: Option<DroneHold>,
+    ) -> crate::Result<Self> {
         Ok(Self {
             case: options.case,
             heading: HeadingController::new(options.heading, y.heading)?,
@@ -54,24 +73,37 @@ impl CaseControl {
             steering: options.steering,
             steering_delay: options.steering_delay,
             command: options.heading_command,
+            hover,
         })
     }
 
     /// Inputs for the sample [t, t + dt) from the measurements `y` at t.
-    pub(super) fn update(&mut self, t: f64, y: &Sensed) -> (WinchInput, f64) {
+    pub(super) fn update(&mut self, t: f64, y: &Sensed) -> CaseInputs {
         let v_a = y.apparent_speed;
         let winch = match self.case {
             Case::ReelOut => WinchInput::Speed(self.reel_speed),
-            Case::Parked | Case::Steering => WinchInput::Speed(0.0),
+            Case::Parked | Case::Steering | Case::Hover => WinchInput::Speed(0.0),
         };
+        if let Some(hold) = self.hover.as_mut() {
+            let thrust = hold.update(self.dt, &y.drone_position, &y.drone_velocity);
+            return CaseInputs {
+                winch,
+                steering: 0.0,
+                thrust,
+            };
+        }
         let open_loop = self.case == Case::Steering && t >= self.steering_delay - 1e-9;
-        let u_s = if open_loop {
+        let steering = if open_loop {
             self.steering
         } else {
             self.heading
                 .update(self.dt, self.command, y.heading, y.pitch, v_a)
         };
-        (winch, u_s)
+        CaseInputs {
+            winch,
+            steering,
+            thrust: Vector3::zeros(),
+        }
     }
 
     /// Current heading reference Ψ_t,r [rad].

@@ -25,6 +25,9 @@ use crate::control::HeadingParams;
 use crate::error::{Error, Result, check_positive, check_range};
 use crate::integrate::IntegratorOptions;
 
+/// Elevation of the KCU at the start of the hover case [rad] (60°).
+pub const HOVER_ELEVATION: f64 = std::f64::consts::FRAC_PI_3;
+
 /// Options of one run (serde with defaults; [`SimOptions::validate`] names bad fields).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -52,6 +55,9 @@ pub struct SimOptions {
     /// Time the steering case flies with heading control before the constant u_s is
     /// applied [s], ≥ 0 (lets the start settle).
     pub steering_delay: f64,
+    /// Height of the KCU in the hover case [m], > 0: the KCU starts at elevation 60° (chord
+    /// `hover_height`/sin 60° ≤ 0.95 `tether_length`), the kite hanging below the drone.
+    pub hover_height: f64,
     /// Commanded tangential heading Ψ_t,c of the controlled cases [rad] (0 = zenith).
     pub heading_command: f64,
     /// Heading controller parameters.
@@ -73,6 +79,7 @@ impl Default for SimOptions {
             steering: 0.0,
             steering_delay: 2.0,
             heading_command: 0.0,
+            hover_height: 30.0,
             heading: HeadingParams::default(),
             integrator: IntegratorOptions::default(),
         }
@@ -117,6 +124,10 @@ impl SimOptions {
             -std::f64::consts::PI,
             std::f64::consts::PI,
         )?;
+        if self.case == Case::Hover {
+            let max_height = 0.95 * self.tether_length * HOVER_ELEVATION.sin();
+            check_positive("hover_height", self.hover_height, max_height)?;
+        }
         self.heading.validate()?;
         self.integrator.validate()
     }

@@ -38,6 +38,8 @@ pub struct Record {
     pub reel_speed: Vec<f64>,
     /// Winch torque applied [N m].
     pub winch_torque: Vec<f64>,
+    /// Magnitude of the drone's propulsion force applied [N].
+    pub thrust: Vec<f64>,
     /// Steering input u_s held over the sample that ends at this time [-] (the first entry:
     /// the input of the first sample).
     pub steering: Vec<f64>,
@@ -64,6 +66,7 @@ impl Record {
             tether_length: c(),
             reel_speed: c(),
             winch_torque: c(),
+            thrust: c(),
             steering: c(),
         }
     }
@@ -106,11 +109,12 @@ impl Record {
         self.tether_length.push(y.tether_length);
         self.reel_speed.push(y.reel_speed);
         self.winch_torque.push(y.winch_torque);
+        self.thrust.push(y.thrust.norm());
         self.steering.push(steering);
     }
 
     /// The scalar columns by name (for the bindings), `positions` excluded.
-    pub fn columns(&self) -> [(&'static str, &[f64]); 16] {
+    pub fn columns(&self) -> [(&'static str, &[f64]); 17] {
         [
             ("t", &self.t),
             ("winch_force", &self.winch_force),
@@ -127,6 +131,7 @@ impl Record {
             ("tether_length", &self.tether_length),
             ("reel_speed", &self.reel_speed),
             ("winch_torque", &self.winch_torque),
+            ("thrust", &self.thrust),
             ("steering", &self.steering),
         ]
     }

@@ -2,15 +2,19 @@
 
 use std::time::Instant;
 
-use super::SimOptions;
 use super::cases::CaseControl;
 use super::record::Record;
 use super::sense::sense;
+use super::{Case, HOVER_ELEVATION, SimOptions};
 use crate::config::SystemConfig;
+use crate::control::hover::DroneHold;
 use crate::error::{Error, Result};
 use crate::integrate::{Events, Integrator, Stats};
+use crate::model::equilibrium::mast_state;
+use crate::model::state::{read3, write3};
 use crate::model::{Plant, PlantOptions, PlantParams, parked_state};
 use crate::wind::{Wind, WindField};
+use nalgebra::Vector3;
 
 /// Wind field margin beyond the run [s] (the field must cover every time the RHS is asked).
 const WIND_MARGIN: f64 = 1.0;
@@ -48,12 +52,18 @@ pub fn simulate(config: &SystemConfig, options: &SimOptions) -> Result<SimResult
     let mut mean_wind = config.wind.clone();
     mean_wind.turbulence = false;
     let mean_field = WindField::new(&mean_wind, options.duration + WIND_MARGIN)?;
-    let x0 = parked_state(
-        &Plant::new(params.clone(), &mean_field),
-        options.tether_length,
-    )?
-    .state;
+    let mean_plant = Plant::new(params.clone(), &mean_field);
     let mut plant = Plant::new(params, &wind);
+    let (x0, hover) = if options.case == Case::Hover {
+        let (x0, hold) = hover_start(&mean_plant, options)?;
+        plant.inputs.link_attached = true;
+        (x0, Some(hold))
+    } else {
+        (
+            parked_state(&mean_plant, options.tether_length)?.state,
+            None,
+        )
+    };
     let lay = plant.layout();
     let mut integrator = Integrator::new(&options.integrator, lay.dim())?;
     let mut events = Events::new(Vec::new());
@@ -66,14 +76,16 @@ pub fn simulate(config: &SystemConfig, options: &SimOptions) -> Result<SimResult
     let dt = 1.0 / options.control_rate;
     let npos = 3 * lay.points();
     let mut record = Record::with_capacity(n / decimation + 1, lay.points());
-    let mut control = CaseControl::new(options, &sense(&plant, 0.0, &x0))?;
+    let mut control = CaseControl::new(options, &sense(&plant, 0.0, &x0), hover)?;
     let kite_wind =
         |t: f64, y: &crate::model::PlantOutputs| wind.velocity(&y.kite_position, t).norm();
     for k in 0..n {
         let t = k as f64 * dt;
-        let (winch, steering) = control.update(t, &sense(&plant, t, integrator.x()));
-        plant.inputs.winch = winch;
+        let inputs = control.update(t, &sense(&plant, t, integrator.x()));
+        let steering = inputs.steering;
+        plant.inputs.winch = inputs.winch;
         plant.inputs.kite.steering = steering;
+        plant.inputs.thrust = inputs.thrust;
         if k == 0 {
             // The first sample, with the inputs of the first control interval.
             let y = plant.outputs(0.0, &x0);
@@ -140,4 +152,30 @@ fn check_state<W: Wind>(t: f64, x: &[f64], plant: &Plant<W>) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// The hover case's start: the KCU at `hover_height` and elevation 60°, the tether hanging
+/// to it in equilibrium (the mast solver of the plant, mast then released), the kite at
+/// rest and the drone at rest one link length straight above the kite top B (link just
+/// taut); the position hold keeps the drone there, its feed-forward the weight of drone,
+/// kite and KCU.
+fn hover_start<W: Wind>(plant: &Plant<W>, options: &SimOptions) -> Result<(Vec<f64>, DroneHold)> {
+    let h = options.hover_height;
+    let kcu = Vector3::new(h / HOVER_ELEVATION.tan(), 0.0, h);
+    let (state, _mast) = mast_state(plant, options.tether_length, &kcu)?;
+    let mut x0 = state.state;
+    let lay = plant.layout();
+    let p = &plant.params;
+    let top = read3(&x0, lay.pos(lay.top()));
+    let drone = top + Vector3::new(0.0, 0.0, p.options.link.length);
+    write3(&mut x0, lay.pos(lay.drone()), &drone);
+    write3(&mut x0, lay.vel(lay.drone()), &Vector3::zeros());
+    let load = p.kcu_mass + p.kite.masses.iter().sum::<f64>();
+    let hold = DroneHold::new(
+        drone,
+        p.drone_mass,
+        (p.drone_mass + load) * p.gravity,
+        p.max_thrust,
+    )?;
+    Ok((x0, hold))
 }

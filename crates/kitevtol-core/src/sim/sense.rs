@@ -6,6 +6,7 @@ use crate::frames::{body_axes, elevation_azimuth, m_wb, m_wt, tangential_euler};
 use crate::model::Plant;
 use crate::model::state::read3;
 use crate::wind::Wind;
+use nalgebra::Vector3;
 
 /// The controller's measurements.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -16,6 +17,10 @@ pub struct Sensed {
     pub pitch: f64,
     /// Apparent wind speed at the kite top B [m/s].
     pub apparent_speed: f64,
+    /// Drone position [m] and velocity [m/s] (W).
+    pub drone_position: Vector3<f64>,
+    /// See `drone_position`.
+    pub drone_velocity: Vector3<f64>,
 }
 
 /// Measurements at time `t` [s] for state `x`; the same numbers as `plant.outputs(t, x)`
@@ -35,6 +40,8 @@ pub fn sense<W: Wind>(plant: &Plant<W>, t: f64, x: &[f64]) -> Sensed {
         heading,
         pitch,
         apparent_speed: va.norm(),
+        drone_position: read3(x, lay.pos(lay.drone())),
+        drone_velocity: read3(x, lay.vel(lay.drone())),
     }
 }
 
@@ -44,7 +51,6 @@ mod tests {
     use crate::SystemConfig;
     use crate::model::{PlantOptions, PlantParams, parked_state};
     use crate::wind::UniformWind;
-    use nalgebra::Vector3;
 
     #[test]
     fn agrees_with_the_plant_outputs_bit_for_bit() {
@@ -60,5 +66,7 @@ mod tests {
         assert_eq!(s.heading, y.heading);
         assert_eq!(s.pitch, y.pitch);
         assert_eq!(s.apparent_speed, y.apparent_wind.norm());
+        assert_eq!(s.drone_position, y.drone_position);
+        assert_eq!(s.drone_velocity, y.drone_velocity);
     }
 }

@@ -249,3 +249,58 @@ fn full_steering_crashes_into_a_simulation_error() {
         other => panic!("expected a simulation error, got {other:?}"),
     }
 }
+
+#[test]
+fn hovering_drone_carries_the_hanging_kite() {
+    // Calm air: the drone holds its position with the kite hanging on the link, the slack
+    // tether hanging from the winch (partly on the ground).
+    let cfg = steady(0.0);
+    let options = SimOptions {
+        case: Case::Hover,
+        duration: 30.0,
+        tether_length: 100.0, // slack: the mast solver converges here (not at 40-50 m)
+        hover_height: 30.0,
+        ..SimOptions::default()
+    };
+    let r = simulate(&cfg, &options).unwrap();
+    let rec = &r.record;
+    let pts = r.point_names.len();
+    let drone = r.point_names.iter().position(|p| p == "drone").unwrap();
+    let at = |k: usize| {
+        let o = (k * pts + drone) * 3;
+        [rec.positions[o], rec.positions[o + 1], rec.positions[o + 2]]
+    };
+    let d0 = at(0);
+    let drift = |k: usize| {
+        let d = at(k);
+        ((d[0] - d0[0]).powi(2) + (d[1] - d0[1]).powi(2) + (d[2] - d0[2]).powi(2)).sqrt()
+    };
+    let n = rec.len();
+    let params = kitevtol_core::model::PlantParams::new(
+        &cfg,
+        6,
+        kitevtol_core::model::PlantOptions::default(),
+    )
+    .unwrap();
+    let drone_weight = params.drone_mass * params.gravity;
+    let thrust = rec.thrust[n - 1];
+    let link = rec.link_force[n - 1];
+    let worst_late = (n - 100..n).map(drift).fold(0.0f64, f64::max);
+    eprintln!(
+        "hover: drone drift at 10/20/30 s {:.3}/{:.3}/{:.3} m, link force {link:.1} N, thrust {thrust:.1} N, \
+         drone weight + link {:.1} N, kite + KCU weight {:.1} N",
+        drift(200),
+        drift(400),
+        drift(n - 1),
+        drone_weight + link,
+        (params.kcu_mass + params.kite.masses.iter().sum::<f64>()) * params.gravity
+    );
+    // The position hold keeps the drone within 0.2 m of its start over the last 5 s (the
+    // hanging kite and tether still swing; measured 0.09 m at 30 s).
+    assert!(worst_late < 0.2);
+    // The drone nearly at rest under a vertical link: thrust = weight + link force to 1 %.
+    assert!((thrust - (drone_weight + link)).abs() < 0.01 * thrust);
+    // The link carries at least the kite and KCU weight (plus part of the hanging tether).
+    let kite_weight = (params.kcu_mass + params.kite.masses.iter().sum::<f64>()) * params.gravity;
+    assert!(link > kite_weight);
+}

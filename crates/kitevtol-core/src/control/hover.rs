@@ -56,3 +56,29 @@ impl DroneHold {
         f
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// On a free point mass m_D with the feed-forward equal to its weight, the closed loop
+    /// is s³ + k_d s² + k_p s + k_i = (s + 1)(s² + 3 s + 1) (poles −1, −0.38, −2.62 1/s):
+    /// a 1 m offset dies out, and an unknown extra load of 10 N is taken up by the integral.
+    #[test]
+    fn holds_a_point_mass_and_integrates_an_unknown_load() {
+        let (m, g, dt) = (3.5, 9.81, 0.001);
+        let reference = Vector3::new(0.0, 0.0, 30.0);
+        let mut hold = DroneHold::new(reference, m, m * g, 1e3).unwrap();
+        let (mut p, mut v) = (Vector3::new(1.0, 0.0, 29.0), Vector3::zeros());
+        for _ in 0..30_000 {
+            let f = hold.update(dt, &p, &v);
+            let a = (f - Vector3::new(0.0, 0.0, m * g + 10.0)) / m;
+            v += a * dt;
+            p += v * dt;
+        }
+        // 30 s against the slowest pole −0.38 1/s: e^-11 of the metre-scale offsets left,
+        // bounded here by 1 cm.
+        assert!((p - reference).norm() < 0.01, "{p}");
+        assert!(DroneHold::new(reference, -1.0, 0.0, 1.0).is_err());
+    }
+}

@@ -81,8 +81,8 @@ class SimulationResult:
             raise ConfigError(f"unknown point {name!r}", "name", name, f"one of {self.point_names}")
         return self.positions[:, self.point_names.index(name), :]
 
-    def summary(self) -> dict[str, float]:
-        """Final values (radians, SI) and the speed of the run."""
+    def summary(self) -> dict[str, float | str]:
+        """Final values (radians, SI), the case name and the speed of the run."""
         return {
             "case": self.case,
             "duration": float(self.t[-1]),

@@ -1,0 +1,181 @@
+//! The run loop: control sample → inputs → `inputs_changed` → `advance_to` → record.
+
+use std::time::Instant;
+
+use super::cases::CaseControl;
+use super::record::Record;
+use super::sense::sense;
+use super::{Case, HOVER_ELEVATION, SimOptions};
+use crate::config::SystemConfig;
+use crate::control::hover::DroneHold;
+use crate::error::{Error, Result};
+use crate::integrate::{Events, Integrator, Stats};
+use crate::model::equilibrium::mast_state;
+use crate::model::state::{read3, write3};
+use crate::model::{Plant, PlantOptions, PlantParams, parked_state};
+use crate::wind::{Wind, WindField};
+use nalgebra::Vector3;
+
+/// Wind field margin beyond the run [s] (the field must cover every time the RHS is asked).
+const WIND_MARGIN: f64 = 1.0;
+
+/// A finished run.
+#[derive(Debug, Clone)]
+pub struct SimResult {
+    /// Recorded signals.
+    pub record: Record,
+    /// Names of the points in `record.positions` (tether_1 … kcu, a, b, c, d, drone).
+    pub point_names: Vec<String>,
+    /// Tether segments used.
+    pub segments: usize,
+    /// Integrator work counters.
+    pub stats: Stats,
+    /// Wall time of the integration loop [s] (the wind field and the parked state excluded;
+    /// they are in `setup_time`).
+    pub wall_time: f64,
+    /// Wall time of the wind field and the initial state [s].
+    pub setup_time: f64,
+    /// Simulated time / `wall_time` [-].
+    pub real_time_factor: f64,
+}
+
+/// Runs `options.case` on the system `config` (both validated here).
+pub fn simulate(config: &SystemConfig, options: &SimOptions) -> Result<SimResult> {
+    config.validate()?;
+    options.validate()?;
+    let start = Instant::now();
+    let segments = options.segments.unwrap_or(config.tether.segments);
+    let wind = WindField::new(&config.wind, options.duration + WIND_MARGIN)?;
+    let params = PlantParams::new(config, segments, PlantOptions::default())?;
+    // The start: the parked equilibrium in the mean wind (shear without turbulence; a static
+    // state in a frozen gust field need not exist, and the gusts are the run's business).
+    let mut mean_wind = config.wind.clone();
+    mean_wind.turbulence = false;
+    let mean_field = WindField::new(&mean_wind, options.duration + WIND_MARGIN)?;
+    let mean_plant = Plant::new(params.clone(), &mean_field);
+    let mut plant = Plant::new(params, &wind);
+    let (x0, hover) = if options.case == Case::Hover {
+        let (x0, hold) = hover_start(&mean_plant, options)?;
+        plant.inputs.link_attached = true;
+        (x0, Some(hold))
+    } else {
+        (
+            parked_state(&mean_plant, options.tether_length)?.state,
+            None,
+        )
+    };
+    let lay = plant.layout();
+    let mut integrator = Integrator::new(&options.integrator, lay.dim())?;
+    let mut events = Events::new(Vec::new());
+    integrator.reset(0.0, &x0, &mut events)?;
+    let setup_time = start.elapsed().as_secs_f64();
+
+    let start = Instant::now();
+    let n = options.control_samples();
+    let decimation = options.decimation();
+    let dt = 1.0 / options.control_rate;
+    let npos = 3 * lay.points();
+    let mut record = Record::with_capacity(n / decimation + 1, lay.points());
+    let mut control = CaseControl::new(options, &sense(&plant, 0.0, &x0), hover)?;
+    let kite_wind =
+        |t: f64, y: &crate::model::PlantOutputs| wind.velocity(&y.kite_position, t).norm();
+    for k in 0..n {
+        let t = k as f64 * dt;
+        let inputs = control.update(t, &sense(&plant, t, integrator.x()));
+        let steering = inputs.steering;
+        plant.inputs.winch = inputs.winch;
+        plant.inputs.kite.steering = steering;
+        plant.inputs.thrust = inputs.thrust;
+        if k == 0 {
+            // The first sample, with the inputs of the first control interval.
+            let y = plant.outputs(0.0, &x0);
+            let w = kite_wind(0.0, &y);
+            record.push(
+                0.0,
+                &x0[..npos],
+                &y,
+                w,
+                steering,
+                control.heading_reference(),
+            );
+        }
+        integrator.inputs_changed();
+        let t_next = (k + 1) as f64 * dt;
+        integrator.advance_to(&plant, t_next, &mut events)?;
+        let x = integrator.x();
+        check_state(t_next, x, &plant)?;
+        if (k + 1) % decimation == 0 {
+            let y = plant.outputs(t_next, x);
+            let w = kite_wind(t_next, &y);
+            record.push(
+                t_next,
+                &x[..npos],
+                &y,
+                w,
+                steering,
+                control.heading_reference(),
+            );
+        }
+    }
+    let wall_time = start.elapsed().as_secs_f64();
+    Ok(SimResult {
+        record,
+        point_names: (0..lay.points()).map(|i| lay.point_name(i)).collect(),
+        segments,
+        stats: integrator.stats(),
+        wall_time,
+        setup_time,
+        real_time_factor: options.duration / wall_time.max(1e-12),
+    })
+}
+
+/// Divergence checks after each sample: a finite state, and the kite (its four points and
+/// the KCU) above the ground — none of the cases lands.
+fn check_state<W: Wind>(t: f64, x: &[f64], plant: &Plant<W>) -> Result<()> {
+    if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+        return Err(Error::Simulation {
+            t,
+            reason: format!("state component {i} is not finite"),
+        });
+    }
+    let lay = plant.layout();
+    for i in lay.kcu()..lay.drone() {
+        let z = x[lay.pos(i) + 2];
+        if z <= 0.0 {
+            return Err(Error::Simulation {
+                t,
+                reason: format!(
+                    "the kite hit the ground ({} at z = {z:.3} m)",
+                    lay.point_name(i)
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The hover case's start: the KCU at `hover_height` and elevation 60°, the tether hanging
+/// to it in equilibrium (the mast solver of the plant, mast then released), the kite at
+/// rest and the drone at rest one link length straight above the kite top B (link just
+/// taut); the position hold keeps the drone there, its feed-forward the weight of drone,
+/// kite and KCU.
+fn hover_start<W: Wind>(plant: &Plant<W>, options: &SimOptions) -> Result<(Vec<f64>, DroneHold)> {
+    let h = options.hover_height;
+    let kcu = Vector3::new(h / HOVER_ELEVATION.tan(), 0.0, h);
+    let (state, _mast) = mast_state(plant, options.tether_length, &kcu)?;
+    let mut x0 = state.state;
+    let lay = plant.layout();
+    let p = &plant.params;
+    let top = read3(&x0, lay.pos(lay.top()));
+    let drone = top + Vector3::new(0.0, 0.0, p.options.link.length);
+    write3(&mut x0, lay.pos(lay.drone()), &drone);
+    write3(&mut x0, lay.vel(lay.drone()), &Vector3::zeros());
+    let load = p.kcu_mass + p.kite.masses.iter().sum::<f64>();
+    let hold = DroneHold::new(
+        drone,
+        p.drone_mass,
+        (p.drone_mass + load) * p.gravity,
+        p.max_thrust,
+    )?;
+    Ok((x0, hold))
+}

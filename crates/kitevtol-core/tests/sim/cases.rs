@@ -1,0 +1,317 @@
+//! Runs of the simulator's cases against independent expectations.
+
+use kitevtol_core::analysis::equilibrium::parking_equilibria;
+use kitevtol_core::analysis::point_kite::PointKite;
+use kitevtol_core::config::WindProfile;
+use kitevtol_core::sim::{Case, SimOptions, simulate};
+use kitevtol_core::{Error, SystemConfig};
+
+/// Constant uniform wind of `v_w` [m/s] (no shear, no turbulence).
+fn steady(v_w: f64) -> SystemConfig {
+    let mut cfg = SystemConfig::default();
+    cfg.wind.w20 = v_w;
+    cfg.wind.profile = WindProfile::Uniform;
+    cfg.wind.turbulence = false;
+    cfg
+}
+
+fn mean(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>() / v.len() as f64
+}
+
+fn std(v: &[f64]) -> f64 {
+    let m = mean(v);
+    (v.iter().map(|a| (a - m).powi(2)).sum::<f64>() / v.len() as f64).sqrt()
+}
+
+#[test]
+fn parked_kite_settles_near_the_point_kite_elevation() {
+    let cfg = steady(8.0);
+    let options = SimOptions {
+        duration: 40.0,
+        ..SimOptions::default()
+    };
+    let r = simulate(&cfg, &options).unwrap();
+    let rec = &r.record;
+    let last = rec.len() - 20 * 20; // the last 20 s at 20 Hz
+    let beta = mean(&rec.elevation[last..]);
+    let pitch = mean(&rec.pitch[last..]);
+    let psi_max = rec.heading[last..]
+        .iter()
+        .fold(0.0f64, |m, a| m.max(a.abs()));
+    let point = parking_equilibria(&PointKite::new(&cfg).unwrap(), 8.0, pitch).unwrap();
+    let beta_point = point.last().unwrap().elevation;
+    eprintln!(
+        "parked 8 m/s: beta {:.3} deg (std {:.2e} deg), pitch {:.3} deg, point kite at this pitch \
+         {:.3} deg, |heading| max {:.2e} deg, force {:.1} N, rtf {:.0}",
+        beta.to_degrees(),
+        std(&rec.elevation[last..]).to_degrees(),
+        pitch.to_degrees(),
+        beta_point.to_degrees(),
+        psi_max.to_degrees(),
+        rec.winch_force.last().unwrap(),
+        r.real_time_factor
+    );
+    // Settled: the elevation varies by less than 0.05° over the last 20 s (constant wind; the
+    // start is the static equilibrium, so only integration noise and the controller move it).
+    assert!(std(&rec.elevation[last..]) < 0.05f64.to_radians());
+    // Within a few degrees of the point kite of SPEC §2 at the settled pitch: the plant
+    // author measured 67.2° vs 65.8°; the models differ (KCU, plates, tether weight/drag).
+    assert!((beta - beta_point).abs() < 3f64.to_radians());
+    // Heading held at the command 0 within 0.5° (no disturbance in constant wind).
+    assert!(psi_max < 0.5f64.to_radians());
+}
+
+#[test]
+fn reel_out_tracks_the_imposed_speed() {
+    let cfg = steady(10.0);
+    let options = SimOptions {
+        case: Case::ReelOut,
+        duration: 20.0,
+        reel_speed: 1.0,
+        ..SimOptions::default()
+    };
+    let r = simulate(&cfg, &options).unwrap();
+    let rec = &r.record;
+    // After the ramp (≤ 1 s: 4 m/s² limit and the 20 1/s speed loop) the reel speed is the
+    // set-point within 1e-3 m/s and the length grows at that rate: from t = 5 s to 20 s by
+    // 15 m within 1 cm (the speed loop is exact once the ramp is over, README "Plant model").
+    let i5 = 5 * 20;
+    let worst = rec.reel_speed[i5..]
+        .iter()
+        .fold(0.0f64, |m, v| m.max((v - 1.0).abs()));
+    let grown = rec.tether_length.last().unwrap() - rec.tether_length[i5];
+    eprintln!(
+        "reel-out 1 m/s: worst speed error {worst:.2e} m/s, growth {grown:.4} m in 15 s, final \
+         elevation {:.2} deg, force {:.0} N",
+        rec.elevation.last().unwrap().to_degrees(),
+        rec.winch_force.last().unwrap()
+    );
+    assert!(worst < 1e-3);
+    assert!((grown - 15.0).abs() < 0.01);
+    // The kite keeps flying: heading within 2° of zenith.
+    assert!(rec.heading.iter().all(|h| h.abs() < 2f64.to_radians()));
+}
+
+#[test]
+fn same_seed_same_bits_other_seed_other_run() {
+    let cfg = SystemConfig::default(); // shear + turbulence
+    let options = SimOptions {
+        duration: 5.0,
+        ..SimOptions::default()
+    };
+    let a = simulate(&cfg, &options).unwrap().record;
+    let b = simulate(&cfg, &options).unwrap().record;
+    assert_eq!(a, b); // bit for bit, every column
+    // The same bits for any thread count (the wind field is generated in parallel).
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let four = rayon::ThreadPoolBuilder::new()
+        .num_threads(4)
+        .build()
+        .unwrap();
+    assert_eq!(one.install(|| simulate(&cfg, &options)).unwrap().record, a);
+    assert_eq!(four.install(|| simulate(&cfg, &options)).unwrap().record, a);
+    let mut other = cfg.clone();
+    other.wind.seed = 1;
+    let c = simulate(&other, &options).unwrap().record;
+    assert_ne!(a.positions, c.positions);
+    assert!(
+        a.elevation
+            .iter()
+            .zip(&c.elevation)
+            .any(|(x, y)| (x - y).abs() > 1e-6)
+    );
+}
+
+#[test]
+fn bad_inputs_are_config_errors() {
+    let cfg = steady(8.0);
+    let field = |o: SimOptions, c: &SystemConfig| match simulate(c, &o) {
+        Err(Error::Config { field, .. }) => field,
+        other => panic!("expected a config error, got {other:?}"),
+    };
+    let d = SimOptions::default;
+    assert_eq!(
+        field(
+            SimOptions {
+                duration: -1.0,
+                ..d()
+            },
+            &cfg
+        ),
+        "duration"
+    );
+    assert_eq!(
+        field(
+            SimOptions {
+                segments: Some(0),
+                ..d()
+            },
+            &cfg
+        ),
+        "segments"
+    );
+    assert_eq!(
+        field(
+            SimOptions {
+                tether_length: f64::NAN,
+                ..d()
+            },
+            &cfg
+        ),
+        "tether_length"
+    );
+    let mut nan = cfg.clone();
+    nan.wind.w20 = f64::NAN;
+    assert_eq!(field(d(), &nan), "wind.w20");
+}
+
+#[test]
+fn heading_controller_holds_the_kite_in_turbulence() {
+    // Shear + Dryden turbulence at W20 = 8 m/s (the default system): open loop the heading
+    // diverges (README "Plant model": ×1.56 per 2 s); under control it stays near zenith.
+    let cfg = SystemConfig::default();
+    let options = SimOptions {
+        duration: 30.0,
+        ..SimOptions::default()
+    };
+    let r = simulate(&cfg, &options).unwrap();
+    let rec = &r.record;
+    let worst = rec.heading.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+    let rms = (rec.heading.iter().map(|h| h * h).sum::<f64>() / rec.len() as f64).sqrt();
+    eprintln!(
+        "turbulent parked 30 s: |heading| max {:.2} deg, rms {:.2} deg, elevation {:.2} ± {:.2} deg, \
+         steering rms {:.3}",
+        worst.to_degrees(),
+        rms.to_degrees(),
+        mean(&rec.elevation).to_degrees(),
+        std(&rec.elevation).to_degrees(),
+        (rec.steering.iter().map(|u| u * u).sum::<f64>() / rec.len() as f64).sqrt()
+    );
+    // Within 10° of the command throughout (open loop it reaches > 90° in 30 s).
+    assert!(worst < 10f64.to_radians());
+}
+
+/// c1 of the turn-rate law Ψ̇_t cos Θ_t = c1 v_a u_s (SPEC §6, reference/kps4.md §5) from the
+/// steering case: mean of Ψ̇ cos Θ/(v_a u_s) over 0.5-1.5 s after the step in u_s (the first
+/// 0.5 s is the roll-in of the four-point kite; later the gravity term grows with Ψ_t).
+fn identify_c1(v_w: f64, u_s: f64) -> f64 {
+    let cfg = steady(v_w);
+    let delay = 2.0;
+    let options = SimOptions {
+        case: Case::Steering,
+        duration: delay + 1.6,
+        steering: u_s,
+        steering_delay: delay,
+        ..SimOptions::default()
+    };
+    let rec = simulate(&cfg, &options).unwrap().record;
+    let samples: Vec<f64> = (1..rec.len() - 1)
+        .filter(|&i| rec.t[i] >= delay + 0.5 && rec.t[i] <= delay + 1.5)
+        .map(|i| {
+            let rate = (rec.heading[i + 1] - rec.heading[i - 1]) / (rec.t[i + 1] - rec.t[i - 1]);
+            rate * rec.pitch[i].cos() / (rec.apparent_wind_speed[i] * u_s)
+        })
+        .collect();
+    mean(&samples)
+}
+
+#[test]
+fn steering_turns_the_kite_and_c1_is_consistent() {
+    let mut all = Vec::new();
+    for v_w in [8.0, 10.0] {
+        for u_s in [0.05, 0.1, 0.2, -0.1] {
+            let c1 = identify_c1(v_w, u_s);
+            eprintln!("c1 at v_w = {v_w} m/s, u_s = {u_s}: {c1:.4} rad/m");
+            all.push(c1);
+        }
+    }
+    let (lo, hi) = all
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(a, b), &c| (a.min(c), b.max(c)));
+    // The kite turns the way it is steered (c1 > 0) and the law is linear in v_a u_s to
+    // 10 % over these inputs and winds (measured 0.147-0.155 rad/m; the remaining spread is
+    // the roll-in and the gravity term). The controller's default c1 lies in the range.
+    assert!(lo > 0.0);
+    assert!(hi / lo < 1.1, "{all:?}");
+    let c1 = kitevtol_core::control::HeadingParams::default().c1;
+    assert!(lo <= c1 * 1.05 && c1 <= hi * 1.05);
+}
+
+#[test]
+fn full_steering_crashes_into_a_simulation_error() {
+    // u_s = 1 open loop turns the kite through the wind window into the ground (uniform
+    // 8 m/s; measured: the left tip touches z = 0 at t = 31.6 s). The run must stop there
+    // with the time and the reason, not return NaN or a kite below ground.
+    let options = SimOptions {
+        case: Case::Steering,
+        duration: 60.0,
+        steering: 1.0,
+        ..SimOptions::default()
+    };
+    match simulate(&steady(8.0), &options) {
+        Err(Error::Simulation { t, reason }) => {
+            assert!(t > 2.0 && t < 60.0, "{t}");
+            assert!(reason.contains("ground"), "{reason}");
+        }
+        other => panic!("expected a simulation error, got {other:?}"),
+    }
+}
+
+#[test]
+fn hovering_drone_carries_the_hanging_kite() {
+    // Calm air: the drone holds its position with the kite hanging on the link, the slack
+    // tether hanging from the winch (partly on the ground).
+    let cfg = steady(0.0);
+    let options = SimOptions {
+        case: Case::Hover,
+        duration: 30.0,
+        tether_length: 100.0, // slack: the mast solver converges here (not at 40-50 m)
+        hover_height: 30.0,
+        ..SimOptions::default()
+    };
+    let r = simulate(&cfg, &options).unwrap();
+    let rec = &r.record;
+    let pts = r.point_names.len();
+    let drone = r.point_names.iter().position(|p| p == "drone").unwrap();
+    let at = |k: usize| {
+        let o = (k * pts + drone) * 3;
+        [rec.positions[o], rec.positions[o + 1], rec.positions[o + 2]]
+    };
+    let d0 = at(0);
+    let drift = |k: usize| {
+        let d = at(k);
+        ((d[0] - d0[0]).powi(2) + (d[1] - d0[1]).powi(2) + (d[2] - d0[2]).powi(2)).sqrt()
+    };
+    let n = rec.len();
+    let params = kitevtol_core::model::PlantParams::new(
+        &cfg,
+        6,
+        kitevtol_core::model::PlantOptions::default(),
+    )
+    .unwrap();
+    let drone_weight = params.drone_mass * params.gravity;
+    let thrust = rec.thrust[n - 1];
+    let link = rec.link_force[n - 1];
+    let worst_late = (n - 100..n).map(drift).fold(0.0f64, f64::max);
+    eprintln!(
+        "hover: drone drift at 10/20/30 s {:.3}/{:.3}/{:.3} m, link force {link:.1} N, thrust {thrust:.1} N, \
+         drone weight + link {:.1} N, kite + KCU weight {:.1} N",
+        drift(200),
+        drift(400),
+        drift(n - 1),
+        drone_weight + link,
+        (params.kcu_mass + params.kite.masses.iter().sum::<f64>()) * params.gravity
+    );
+    // The position hold keeps the drone within 0.2 m of its start over the last 5 s (the
+    // hanging kite and tether still swing; measured 0.09 m at 30 s).
+    assert!(worst_late < 0.2);
+    // The drone nearly at rest under a vertical link: thrust = weight + link force to 1 %.
+    assert!((thrust - (drone_weight + link)).abs() < 0.01 * thrust);
+    // The link carries at least the kite and KCU weight (plus part of the hanging tether).
+    let kite_weight = (params.kcu_mass + params.kite.masses.iter().sum::<f64>()) * params.gravity;
+    assert!(link > kite_weight);
+}

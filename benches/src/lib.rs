@@ -1,1 +1,132 @@
 //! Shared fixtures of the benches.
+//!
+//! [`whole_run`]: the real plant (six segments, 100 m tether, parked initial state) integrated
+//! in the simulator's pattern — inputs held between control samples (zero-order hold), the
+//! state sampled at 20 Hz from the dense output — with a bench-local P-D heading feedback.
+
+use kitevtol_core::SystemConfig;
+use kitevtol_core::integrate::{Events, Integrator, IntegratorOptions, OdeSystem, Stats};
+use kitevtol_core::model::{Plant, PlantOptions, PlantParams, WinchInput, parked_state};
+use kitevtol_core::wind::WindField;
+
+/// Output sampling period [s] (20 Hz).
+pub const DT_OUTPUT: f64 = 0.05;
+
+/// Tether length of the runs [m].
+pub const TETHER_LENGTH: f64 = 100.0;
+
+/// Which whole run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Case {
+    /// Parked kite, winch held (speed set-point 0).
+    Parked,
+    /// Reel-out at 1 m/s (`WinchInput::Speed(1.0)`).
+    ReelOut,
+}
+
+/// A plant flying in a wind field of the default configuration, and its parked start.
+pub struct Setup {
+    /// The plant (it owns the wind field).
+    pub plant: Plant<WindField>,
+    /// The parked state at t = 0 in that wind.
+    pub x0: Vec<f64>,
+}
+
+/// The default configuration's wind (shear, W20 = 8 m/s, Dryden turbulence, seed 0), or with
+/// `turbulence` false the constant-wind variant (the same mean shear, steady); `segments`
+/// tether segments, field generated for `duration` seconds. The start is the parked state in
+/// the mean wind (the static solver finds no equilibrium in the frozen gusts of t = 0, whose
+/// vertical components differ along the tether), so the turbulent run starts with the gusts
+/// switching on.
+pub fn setup(segments: usize, turbulence: bool, duration: f64) -> Setup {
+    let mut cfg = SystemConfig::default();
+    cfg.wind.turbulence = false;
+    let steady = WindField::new(&cfg.wind, duration).expect("default wind config");
+    let params = PlantParams::new(&cfg, segments, PlantOptions::default()).expect("default config");
+    let mut plant = Plant::new(params, steady);
+    let x0 = parked_state(&plant, TETHER_LENGTH)
+        .expect("parked state")
+        .state;
+    if turbulence {
+        cfg.wind.turbulence = true;
+        plant.wind = WindField::new(&cfg.wind, duration).expect("default wind config");
+    }
+    Setup { plant, x0 }
+}
+
+/// Result of one whole run.
+pub struct RunResult {
+    /// The state at every output sample t_k = k·`DT_OUTPUT`, k = 0 … (inclusive of t_end).
+    pub samples: Vec<Vec<f64>>,
+    /// Integrator counters over the run.
+    pub stats: Stats,
+}
+
+/// Bench-local heading feedback (the parked kite is unstable in heading open loop, ×1.56 per
+/// 2 s; crates/kitevtol-core/tests/plant/steering.rs): u_s = clamp(−2 Ψ_t − 0.5 Ψ̇_t, ±1), the
+/// rate by a backward difference over one control period. Not the paper's controller.
+fn steering(psi: f64, psi_last: f64, dt: f64) -> f64 {
+    (-2.0 * psi - 0.5 * (psi - psi_last) / dt).clamp(-1.0, 1.0)
+}
+
+/// Integrates `t_end` seconds with `options`, control at `control_hz` (inputs recomputed from
+/// the outputs at every sample and held), output at 20 Hz interpolated from the dense output.
+pub fn whole_run(
+    s: &mut Setup,
+    case: Case,
+    options: &IntegratorOptions,
+    control_hz: f64,
+    t_end: f64,
+) -> RunResult {
+    let plant = &mut s.plant;
+    plant.inputs.winch = match case {
+        Case::Parked => WinchInput::Speed(0.0),
+        Case::ReelOut => WinchInput::Speed(1.0),
+    };
+    plant.inputs.kite.steering = 0.0;
+    let dt = 1.0 / control_hz;
+    let mut it = Integrator::new(options, plant.dim()).expect("valid options");
+    let mut ev = Events::none();
+    it.reset(0.0, &s.x0, &mut ev).expect("finite start");
+    let n_out = (t_end / DT_OUTPUT).round() as usize;
+    let mut samples = Vec::with_capacity(n_out + 1);
+    samples.push(s.x0.clone());
+    let mut buf = vec![0.0; plant.dim()];
+    let mut psi_last = plant.outputs(0.0, &s.x0).heading;
+    let n_ctrl = (t_end / dt).round() as usize;
+    for k in 0..n_ctrl {
+        let t = k as f64 * dt;
+        let psi = plant.outputs(t, it.x()).heading;
+        plant.inputs.kite.steering = steering(psi, psi_last, dt);
+        psi_last = psi;
+        it.inputs_changed();
+        let t_next = if k + 1 == n_ctrl {
+            t_end
+        } else {
+            (k + 1) as f64 * dt
+        };
+        let sys: &Plant<WindField> = plant;
+        it.advance_observed(sys, t_next, &mut ev, &mut |it, t1| {
+            while samples.len() <= n_out {
+                let ts = samples.len() as f64 * DT_OUTPUT;
+                if ts > t1 + 1e-9 {
+                    break;
+                }
+                it.interpolate(ts.min(t1), &mut buf);
+                samples.push(buf.clone());
+            }
+        })
+        .expect("the run integrates");
+    }
+    RunResult {
+        samples,
+        stats: it.stats(),
+    }
+}
+
+/// Largest distance [m] between the kite positions (top particle B) of two states.
+pub fn kite_distance(s: &Setup, a: &[f64], b: &[f64]) -> f64 {
+    let lay = s.plant.layout();
+    let i = lay.top();
+    (lay.position(a, i) - lay.position(b, i)).norm()
+}

@@ -108,10 +108,20 @@ pub fn size_drone(py: Python<'_>, config_json: &str) -> PyResult<(f64, f64, f64,
 /// Fastest reel-in speed [m/s] at wind `v_w` [m/s] and pitch [rad] that keeps a feasible
 /// equilibrium with β ≤ 90° (the landing speed of the reel-in map).
 #[pyfunction]
-pub fn landing_reel_speed(py: Python<'_>, config_json: &str, v_w: f64, pitch: f64) -> PyResult<f64> {
+pub fn landing_reel_speed(
+    py: Python<'_>,
+    config_json: &str,
+    v_w: f64,
+    pitch: f64,
+) -> PyResult<f64> {
     let config = parse(config_json)?;
     detached(py, move || {
-        analysis::landing_reel_speed(&PointKite::new(&config)?, v_w, pitch, config.winch.max_speed)
+        analysis::landing_reel_speed(
+            &PointKite::new(&config)?,
+            v_w,
+            pitch,
+            config.winch.max_speed,
+        )
     })
 }
 

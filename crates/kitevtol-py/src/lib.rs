@@ -4,8 +4,8 @@
 mod analysis;
 mod config;
 mod errors;
-mod wind;
 mod plant;
+mod wind;
 
 #[pyo3::pymodule]
 mod _core {

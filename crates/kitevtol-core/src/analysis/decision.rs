@@ -68,7 +68,9 @@ pub struct LaunchDecision {
 pub fn landing_reel_speed(kite: &PointKite, v_w: f64, pitch: f64, max_speed: f64) -> Result<f64> {
     check_pitch("pitch", pitch)?;
     let feasible = |v_ro: f64| -> Result<bool> {
-        Ok(equilibria(kite, v_w, v_ro, pitch)?.iter().any(|e| e.elevation <= FRAC_PI_2))
+        Ok(equilibria(kite, v_w, v_ro, pitch)?
+            .iter()
+            .any(|e| e.elevation <= FRAC_PI_2))
     };
     if !feasible(0.0)? {
         return Err(Error::NoSolution(format!(
@@ -83,7 +85,11 @@ pub fn landing_reel_speed(kite: &PointKite, v_w: f64, pitch: f64, max_speed: f64
             let mut bad = v;
             while good - bad > REEL_TOL {
                 let mid = 0.5 * (good + bad);
-                if feasible(mid)? { good = mid } else { bad = mid }
+                if feasible(mid)? {
+                    good = mid
+                } else {
+                    bad = mid
+                }
             }
             return Ok(good);
         }
@@ -105,7 +111,10 @@ pub fn launch_decision(config: &SystemConfig, w20: f64, pitch: f64) -> Result<La
     check_pitch("pitch", pitch)?;
     let launch = &config.launch;
     let kite = PointKite::new(config)?;
-    let shear = Shear::new(&crate::config::WindConfig { w20, ..config.wind.clone() });
+    let shear = Shear::new(&crate::config::WindConfig {
+        w20,
+        ..config.wind.clone()
+    });
     let gamma = launch.path_angle_deg.to_radians();
     let h_max = launch.max_launch_time * launch.launch_speed * gamma.sin();
     let not_possible = |reason: String| LaunchDecision {
@@ -120,7 +129,14 @@ pub fn launch_decision(config: &SystemConfig, w20: f64, pitch: f64) -> Result<La
     };
     let mast = w20 >= launch.w20_mast_min;
     let (mode, h_r, why) = if mast {
-        (LaunchMode::Mast, launch.release_altitude_min, format!("W20 = {w20} m/s >= {} m/s: mast launch", launch.w20_mast_min))
+        (
+            LaunchMode::Mast,
+            launch.release_altitude_min,
+            format!(
+                "W20 = {w20} m/s >= {} m/s: mast launch",
+                launch.w20_mast_min
+            ),
+        )
     } else if w20 <= 0.0 {
         return Ok(not_possible("no wind: W20 = 0".to_owned()));
     } else {
@@ -131,13 +147,20 @@ pub fn launch_decision(config: &SystemConfig, w20: f64, pitch: f64) -> Result<La
                 launch.v_required
             )));
         }
-        (LaunchMode::Drone, h.max(launch.release_altitude_min), format!(
-            "W20 = {w20} m/s < {} m/s: drone-assisted launch, release where the shear model gives {} m/s",
-            launch.w20_mast_min, launch.v_required
-        ))
+        (
+            LaunchMode::Drone,
+            h.max(launch.release_altitude_min),
+            format!(
+                "W20 = {w20} m/s < {} m/s: drone-assisted launch, release where the shear model gives {} m/s",
+                launch.w20_mast_min, launch.v_required
+            ),
+        )
     };
     let v_r = shear.speed(h_r);
-    let Some(park) = equilibria(&kite, v_r, 0.0, pitch)?.last().map(|e| e.elevation) else {
+    let Some(park) = equilibria(&kite, v_r, 0.0, pitch)?
+        .last()
+        .map(|e| e.elevation)
+    else {
         return Ok(not_possible(format!(
             "no parking equilibrium at {h_r:.1} m (v_w = {v_r:.2} m/s, pitch {:.1} deg)",
             pitch.to_degrees()
@@ -149,9 +172,15 @@ pub fn launch_decision(config: &SystemConfig, w20: f64, pitch: f64) -> Result<La
         f64::NAN
     };
     let path_angle = gamma.min(park);
-    let mut reason = format!("{why}; parking elevation {:.1} deg at {h_r:.1} m", park.to_degrees());
+    let mut reason = format!(
+        "{why}; parking elevation {:.1} deg at {h_r:.1} m",
+        park.to_degrees()
+    );
     if path_angle < gamma {
-        reason += &format!("; path angle lowered to the parking elevation from {} deg", launch.path_angle_deg);
+        reason += &format!(
+            "; path angle lowered to the parking elevation from {} deg",
+            launch.path_angle_deg
+        );
     }
     if !mast {
         reason += "; landing below W20,min,mast is not predictable (paper section VI)";
@@ -209,7 +238,12 @@ mod tests {
         let cfg = SystemConfig::default();
         let kite = PointKite::new(&cfg).unwrap();
         let v = landing_reel_speed(&kite, 8.0, 0.0, 8.0).unwrap();
-        let ok = |v_ro: f64| equilibria(&kite, 8.0, v_ro, 0.0).unwrap().iter().any(|e| e.elevation <= FRAC_PI_2);
+        let ok = |v_ro: f64| {
+            equilibria(&kite, 8.0, v_ro, 0.0)
+                .unwrap()
+                .iter()
+                .any(|e| e.elevation <= FRAC_PI_2)
+        };
         // Bisected to 1e-6 m/s: feasible at v, infeasible 1e-5 m/s faster.
         assert!(ok(v) && !ok(v - 1e-5), "v = {v}");
         // Paper: about -1.6 m/s at 8 m/s and pitch 0 (SPEC §2).

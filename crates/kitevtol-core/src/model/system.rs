@@ -313,6 +313,14 @@ impl<W: Wind> OdeSystem for Plant<W> {
     fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
         self.evaluate(t, x, dx);
     }
+
+    /// All 3 P point positions come first and their derivatives are the 3 P velocities that
+    /// follow, copied exactly (`dx[..vel(0)] = x[vel(0)..theta()]` in `evaluate_impl`); the
+    /// drum pair (θ_w, ω_w) stays in the full part. The stiff integrator then solves systems
+    /// of size 3 P + 2 instead of 6 P + 2.
+    fn second_order_dim(&self) -> usize {
+        self.params.layout.vel(0)
+    }
 }
 
 #[cfg(test)]

@@ -4,6 +4,7 @@
 mod catenary;
 mod energy;
 mod free_fall;
+mod integrated;
 mod link;
 mod mast;
 mod parked;

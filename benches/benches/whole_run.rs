@@ -29,18 +29,34 @@ fn error_10s(s: &mut Setup, case: Case, o: &IntegratorOptions, hz: f64) -> f64 {
     kite_distance(s, r.samples.last().unwrap(), a.samples.last().unwrap())
 }
 
+/// On-CPU time of this process [s] (/proc/self/schedstat, ns): on the shared 2-core VM the
+/// wall time includes time the bench was descheduled, this does not.
+fn cpu_time() -> f64 {
+    std::fs::read_to_string("/proc/self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
+        .map_or(f64::NAN, |ns| ns * 1e-9)
+}
+
 fn report(s: &mut Setup, name: &str, case: Case, o: &IntegratorOptions, hz: f64) {
-    let t0 = Instant::now();
-    let r = whole_run(s, case, o, hz, T_END);
-    let wall = t0.elapsed().as_secs_f64();
+    let (mut wall, mut cpu) = (f64::INFINITY, f64::INFINITY);
+    let mut r = None;
+    for _ in 0..3 {
+        let (t0, c0) = (Instant::now(), cpu_time());
+        r = Some(whole_run(s, case, o, hz, T_END));
+        wall = wall.min(t0.elapsed().as_secs_f64());
+        cpu = cpu.min(cpu_time() - c0);
+    }
+    let r = r.unwrap();
     let st = r.stats;
     let last = r.samples.last().unwrap();
     let psi = s.plant.outputs(T_END, last).heading;
     println!(
-        "{name}: {:.0}x real time ({:.1} ms per 100 s), steps {} (+{} rejected), RHS {}, Jac {}, LU {}; \
-         tether {:.2} m, heading {:.3} deg at 100 s, {} samples",
+        "{name}: {:.0}x real time by CPU time ({:.0}x by wall; {:.1} ms CPU per 100 s), steps {} (+{} rejected), \
+         RHS {}, Jac {}, LU {}; tether {:.2} m, heading {:.3} deg at 100 s, {} samples",
+        T_END / cpu,
         T_END / wall,
-        wall * 1e3,
+        cpu * 1e3,
         st.accepted,
         st.rejected,
         st.rhs_calls,

@@ -52,6 +52,7 @@
 
 use super::Wind;
 use super::dryden::{DrydenParams, DrydenState, DrydenStep};
+use super::ratio_table::RatioTable;
 use super::shear::{Shear, ln_height};
 use crate::config::WindConfig;
 use crate::error::{Error, Result, check_positive};
@@ -91,6 +92,7 @@ pub struct WindField {
     downwind_extent: f64,
     levels: Vec<Level>,
     samples: Vec<[f64; 3]>,
+    ratio: RatioTable,
 }
 
 impl WindField {
@@ -165,6 +167,7 @@ impl WindField {
             downwind_extent: config.downwind_extent,
             levels,
             samples,
+            ratio: RatioTable::new(),
         })
     }
 
@@ -244,7 +247,7 @@ impl Wind for WindField {
         }
         let g = self.normalised_gust(position.x, ln_z, t);
         let sigma_w = self.sigma_w * self.shear.ground_factor(z);
-        let sigma_u = sigma_w * DrydenParams::horizontal_ratio(z);
+        let sigma_u = sigma_w * self.ratio.ratio_ln(ln_z);
         Vector3::new(mean + sigma_u * g[0], sigma_u * g[1], sigma_w * g[2])
     }
 }

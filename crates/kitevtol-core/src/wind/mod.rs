@@ -5,6 +5,7 @@ pub mod dryden;
 pub mod field;
 #[cfg(test)]
 mod field_tests;
+pub mod ratio_table;
 pub mod series;
 pub mod shear;
 

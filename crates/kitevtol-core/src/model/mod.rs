@@ -9,6 +9,7 @@ pub mod drone;
 pub mod equilibrium;
 pub mod ground;
 pub mod hanging;
+pub mod jacobian;
 pub mod kite;
 pub mod link;
 pub mod params;

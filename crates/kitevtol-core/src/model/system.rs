@@ -6,6 +6,7 @@
 
 use super::drone::{drone_drag, limited_thrust};
 use super::ground::{Mast, ground_force};
+use super::jacobian::Coloring;
 use super::kite::{KiteControls, PlateForces, plate_forces};
 use super::link::link_force;
 use super::params::PlantParams;
@@ -91,6 +92,7 @@ pub struct Plant<W: Wind> {
     /// The mast, if the kite starts on one.
     pub mast: Option<Mast>,
     winch: WinchModel,
+    coloring: Coloring,
 }
 
 impl<W: Wind> Plant<W> {
@@ -105,12 +107,14 @@ impl<W: Wind> Plant<W> {
             max_alpha: params.winch_max_alpha,
             speed_gain: params.options.winch_speed_gain,
         };
+        let coloring = Coloring::new(&params.layout);
         Self {
             params,
             inputs: PlantInputs::default(),
             wind,
             mast: None,
             winch,
+            coloring,
         }
     }
 
@@ -320,6 +324,16 @@ impl<W: Wind> OdeSystem for Plant<W> {
     /// of size 3 P + 2 instead of 6 P + 2.
     fn second_order_dim(&self) -> usize {
         self.params.layout.vel(0)
+    }
+
+    /// Forward differences with column grouping by the tether's chain structure
+    /// ([`Coloring`]): 38 RHS calls for any number of segments instead of `dim()`.
+    fn jacobian(&self, t: f64, x: &[f64], fx: &[f64], jac: &mut [f64], scratch: &mut [f64]) -> u64 {
+        let f = |xp: &[f64], fp: &mut [f64]| {
+            self.evaluate(t, xp, fp);
+        };
+        self.coloring
+            .jacobian(&self.params.layout, f, x, fx, jac, scratch)
     }
 }
 

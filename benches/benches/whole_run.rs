@@ -9,7 +9,7 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use kitevtol_benches::{Case, Setup, kite_distance, setup, whole_run};
+use kitevtol_benches::{Case, Setup, Variant, kite_distance, setup, whole_run};
 use kitevtol_core::integrate::{IntegratorOptions, Method};
 
 const T_END: f64 = 100.0;
@@ -24,8 +24,8 @@ fn tight() -> IntegratorOptions {
 
 /// Kite position error at 10 s of `o` against the tight reference.
 fn error_10s(s: &mut Setup, case: Case, o: &IntegratorOptions, hz: f64) -> f64 {
-    let r = whole_run(s, case, &tight(), hz, 10.0);
-    let a = whole_run(s, case, o, hz, 10.0);
+    let r = whole_run(s, case, Variant::Shipped, &tight(), hz, 10.0);
+    let a = whole_run(s, case, Variant::Shipped, o, hz, 10.0);
     kite_distance(s, r.samples.last().unwrap(), a.samples.last().unwrap())
 }
 
@@ -38,12 +38,12 @@ fn cpu_time() -> f64 {
         .map_or(f64::NAN, |ns| ns * 1e-9)
 }
 
-fn report(s: &mut Setup, name: &str, case: Case, o: &IntegratorOptions, hz: f64) {
+fn report(s: &mut Setup, name: &str, case: Case, v: Variant, o: &IntegratorOptions, hz: f64) {
     let (mut wall, mut cpu) = (f64::INFINITY, f64::INFINITY);
     let mut r = None;
     for _ in 0..3 {
         let (t0, c0) = (Instant::now(), cpu_time());
-        r = Some(whole_run(s, case, o, hz, T_END));
+        r = Some(whole_run(s, case, v, o, hz, T_END));
         wall = wall.min(t0.elapsed().as_secs_f64());
         cpu = cpu.min(cpu_time() - c0);
     }
@@ -74,24 +74,30 @@ fn bench_whole_run(c: &mut Criterion) {
     g.sample_size(10)
         .measurement_time(Duration::from_secs(4))
         .warm_up_time(Duration::from_millis(500));
+    let variants = [
+        (Variant::Plain, "plain"),
+        (Variant::Reduced, "reduced"),
+        (Variant::Shipped, "shipped"),
+    ];
     for turbulence in [true, false] {
         let mut s = setup(6, turbulence, T_END);
+        let wname = if turbulence { "turbulent" } else { "steady" };
         for (case, cname) in [(Case::Parked, "parked"), (Case::ReelOut, "reel_out")] {
             for hz in [20.0, 50.0, 100.0] {
-                let wname = if turbulence { "turbulent" } else { "steady" };
                 let name = format!("{cname}_{wname}_{hz:.0}Hz");
-                report(&mut s, &name, case, &o, hz);
-                if turbulence && hz == 50.0 {
-                    println!(
-                        "{name}: kite position error after 10 s vs DOPRI5 1e-10: {:.2e} m",
-                        error_10s(&mut s, case, &o, hz)
-                    );
-                }
-                if hz == 50.0 {
-                    g.bench_function(&name, |b| {
-                        b.iter(|| black_box(whole_run(&mut s, case, &o, hz, T_END).stats))
-                    });
-                }
+                report(&mut s, &name, case, Variant::Shipped, &o, hz);
+            }
+            let name = format!("{cname}_{wname}_20Hz");
+            if turbulence {
+                println!(
+                    "{name}: kite position error after 10 s vs DOPRI5 1e-10: {:.2e} m",
+                    error_10s(&mut s, case, &o, 20.0)
+                );
+            }
+            for (v, vname) in variants {
+                g.bench_function(format!("{name}_{vname}"), |b| {
+                    b.iter(|| black_box(whole_run(&mut s, case, v, &o, 20.0, T_END).stats))
+                });
             }
         }
     }

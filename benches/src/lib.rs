@@ -54,6 +54,40 @@ pub fn setup(segments: usize, turbulence: bool, duration: f64) -> Setup {
     Setup { plant, x0 }
 }
 
+/// How the integrator sees the plant (to measure what each structure hint buys, in one run).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variant {
+    /// Only `dim` and `rhs`: dense forward-difference Jacobian (dim RHS calls), full-size LU.
+    Plain,
+    /// Plus `second_order_dim`: the stage systems shrink to 3 P + 2.
+    Reduced,
+    /// The plant as shipped: also the grouped Jacobian (38 RHS calls).
+    Shipped,
+}
+
+struct Plain<'a>(&'a Plant<WindField>);
+impl OdeSystem for Plain<'_> {
+    fn dim(&self) -> usize {
+        self.0.dim()
+    }
+    fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
+        self.0.rhs(t, x, dx)
+    }
+}
+
+struct Reduced<'a>(&'a Plant<WindField>);
+impl OdeSystem for Reduced<'_> {
+    fn dim(&self) -> usize {
+        self.0.dim()
+    }
+    fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
+        self.0.rhs(t, x, dx)
+    }
+    fn second_order_dim(&self) -> usize {
+        self.0.second_order_dim()
+    }
+}
+
 /// Result of one whole run.
 pub struct RunResult {
     /// The state at every output sample t_k = k·`DT_OUTPUT`, k = 0 … (inclusive of t_end).
@@ -74,6 +108,7 @@ fn steering(psi: f64, psi_last: f64, dt: f64) -> f64 {
 pub fn whole_run(
     s: &mut Setup,
     case: Case,
+    variant: Variant,
     options: &IntegratorOptions,
     control_hz: f64,
     t_end: f64,
@@ -105,8 +140,7 @@ pub fn whole_run(
         } else {
             (k + 1) as f64 * dt
         };
-        let sys: &Plant<WindField> = plant;
-        it.advance_observed(sys, t_next, &mut ev, &mut |it, t1| {
+        let mut observe = |it: &Integrator, t1: f64| {
             while samples.len() <= n_out {
                 let ts = samples.len() as f64 * DT_OUTPUT;
                 if ts > t1 + 1e-9 {
@@ -115,7 +149,13 @@ pub fn whole_run(
                 it.interpolate(ts.min(t1), &mut buf);
                 samples.push(buf.clone());
             }
-        })
+        };
+        let p: &Plant<WindField> = plant;
+        match variant {
+            Variant::Plain => it.advance_observed(&Plain(p), t_next, &mut ev, &mut observe),
+            Variant::Reduced => it.advance_observed(&Reduced(p), t_next, &mut ev, &mut observe),
+            Variant::Shipped => it.advance_observed(p, t_next, &mut ev, &mut observe),
+        }
         .expect("the run integrates");
     }
     RunResult {

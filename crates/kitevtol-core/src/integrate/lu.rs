@@ -11,15 +11,41 @@ pub struct DenseLu {
     n: usize,
     a: Vec<f64>,
     piv: Vec<usize>,
+    /// Rows ≥ `band_end` are a dense border (the last rows, e.g. the winch states); above
+    /// it, L and U are used only where they are nonzero.
+    band_end: usize,
+    /// Column j of L is zero in rows [l_end[j], band_end).
+    l_end: Vec<usize>,
+    /// Column j of U is zero in rows [0, u_start[j]).
+    u_start: Vec<usize>,
+}
+
+/// End of the nonzero run of `col` (rows `from..`) before the border `band_end`: the
+/// exclusive index after its last nonzero in [from, band_end), or `from` if there is none;
+/// `col.len()` if `from` is already in the border.
+fn band_end_of(col: &[f64], from: usize, band_end: usize) -> usize {
+    if from >= band_end {
+        return col.len();
+    }
+    col[from..band_end]
+        .iter()
+        .rposition(|v| *v != 0.0)
+        .map_or(from, |r| from + r + 1)
 }
 
 impl DenseLu {
-    /// Storage for n×n matrices.
-    pub fn new(n: usize) -> Self {
+    /// Storage for n×n matrices whose last `border` rows are dense and whose other rows are
+    /// (possibly) sparse, e.g. a banded mechanical block bordered by a few other states.
+    /// Exact zeros are skipped in the elimination and the solves (any matrix is handled;
+    /// sparsity only makes it faster): a banded matrix costs O(n b²) and O(n b).
+    pub fn with_border(n: usize, border: usize) -> Self {
         DenseLu {
             n,
             a: vec![0.0; n * n],
             piv: vec![0; n],
+            band_end: n - border.min(n),
+            l_end: vec![n; n],
+            u_start: vec![0; n],
         }
     }
 
@@ -58,15 +84,24 @@ impl DenseLu {
             for v in &mut col_k[k + 1..] {
                 *v *= inv;
             }
-            let l = &col_k[k + 1..];
+            let e = band_end_of(col_k, k + 1, self.band_end);
+            let b = self.band_end.max(e);
+            let (l, l_border) = (&col_k[k + 1..e], &col_k[b..]);
             for col_j in right.chunks_exact_mut(n) {
                 let ukj = col_j[k];
                 if ukj != 0.0 {
-                    for (x, li) in col_j[k + 1..].iter_mut().zip(l) {
+                    for (x, li) in col_j[k + 1..e].iter_mut().zip(l) {
+                        *x -= ukj * li;
+                    }
+                    for (x, li) in col_j[b..].iter_mut().zip(l_border) {
                         *x -= ukj * li;
                     }
                 }
             }
+        }
+        for (j, col) in a.chunks_exact(n).enumerate() {
+            self.l_end[j] = band_end_of(col, j + 1, self.band_end);
+            self.u_start[j] = col[..j].iter().position(|v| *v != 0.0).unwrap_or(j);
         }
         true
     }
@@ -84,8 +119,12 @@ impl DenseLu {
         for j in 0..n {
             let bj = b[j];
             if bj != 0.0 {
-                let col = &a[j * n + j + 1..(j + 1) * n];
-                for (x, l) in b[j + 1..].iter_mut().zip(col) {
+                let col = &a[j * n..(j + 1) * n];
+                let (e, border) = (self.l_end[j], self.band_end.max(self.l_end[j]));
+                for (x, l) in b[j + 1..e].iter_mut().zip(&col[j + 1..e]) {
+                    *x -= bj * l;
+                }
+                for (x, l) in b[border..].iter_mut().zip(&col[border..]) {
                     *x -= bj * l;
                 }
             }
@@ -94,8 +133,9 @@ impl DenseLu {
             b[j] /= a[j * n + j];
             let bj = b[j];
             if bj != 0.0 {
-                let col = &a[j * n..j * n + j];
-                for (x, u) in b[..j].iter_mut().zip(col) {
+                let s = self.u_start[j];
+                let col = &a[j * n + s..j * n + j];
+                for (x, u) in b[s..j].iter_mut().zip(col) {
                     *x -= bj * u;
                 }
             }
@@ -116,7 +156,7 @@ mod tests {
             ((i * 7 + j * 3) % 11) as f64 - 5.0 + if i == (j + 2) % n { 9.0 } else { 0.0 }
         });
         let b = nalgebra::DVector::from_fn(n, |i, _| i as f64 - 2.5);
-        let mut lu = DenseLu::new(n);
+        let mut lu = DenseLu::with_border(n, 0);
         for i in 0..n {
             for j in 0..n {
                 lu.matrix_mut()[j * n + i] = m[(i, j)];
@@ -129,8 +169,46 @@ mod tests {
         for i in 0..n {
             assert!((x[i] - x_ref[i]).abs() < 1e-12);
         }
-        let mut sing = DenseLu::new(2);
+        let mut sing = DenseLu::with_border(2, 0);
         sing.matrix_mut().copy_from_slice(&[1.0, 2.0, 2.0, 4.0]);
         assert!(!sing.factor());
+    }
+
+    /// A banded matrix (bandwidth 3) with two dense border rows and columns, weak diagonal so
+    /// that partial pivoting swaps rows: the skipping factorisation solves it like nalgebra
+    /// (1e-12 relative; the matrix is well conditioned, this is rounding).
+    #[test]
+    fn banded_with_border_solves_like_nalgebra() {
+        let (n, border) = (20, 2);
+        let m = nalgebra::DMatrix::from_fn(n, n, |i, j| {
+            let v = ((i * 7 + j * 3) % 11) as f64 - 5.0 + if i == j { 0.5 } else { 0.0 };
+            let in_band = i.abs_diff(j) <= 3;
+            if in_band || i >= n - border || j >= n - border {
+                v
+            } else {
+                0.0
+            }
+        });
+        let b = nalgebra::DVector::from_fn(n, |i, _| i as f64 - 2.5);
+        let mut lu = DenseLu::with_border(n, border);
+        for i in 0..n {
+            for j in 0..n {
+                lu.matrix_mut()[j * n + i] = m[(i, j)];
+            }
+        }
+        assert!(lu.factor());
+        assert!((0..n).any(|k| lu.piv[k] != k), "pivoting exercised");
+        let mut x: Vec<f64> = b.iter().copied().collect();
+        lu.solve(&mut x);
+        let x_ref = m.clone().lu().solve(&b).unwrap();
+        let scale = x_ref.amax();
+        for i in 0..n {
+            assert!(
+                (x[i] - x_ref[i]).abs() < 1e-12 * scale,
+                "{i}: {} vs {}",
+                x[i],
+                x_ref[i]
+            );
+        }
     }
 }

@@ -19,6 +19,9 @@ pub(crate) struct StageMatrix {
     lu: DenseLu,
     /// W[n_q.., ..n_q] / d, column-major ((n − n_q) × n_q).
     wq: Vec<f64>,
+    /// Rows [lo, hi) of each column of `wq` outside which it is exactly zero (a mechanical
+    /// W is sparse: a position moves the forces of its neighbours only).
+    wq_rows: Vec<(usize, usize)>,
     rq: Vec<f64>,
     /// The step the factorisation was built for; 0 = none.
     pub h: f64,
@@ -31,8 +34,9 @@ impl StageMatrix {
         StageMatrix {
             n,
             nq,
-            lu: DenseLu::new(m),
+            lu: DenseLu::with_border(m, n - 2 * nq),
             wq: vec![0.0; m * nq],
+            wq_rows: vec![(0, m); nq],
             rq: vec![0.0; nq],
             h: 0.0,
         }
@@ -58,6 +62,9 @@ impl StageMatrix {
             for (r, v) in col.iter_mut().enumerate() {
                 *v = jac[(nq + r) * n + i] / d;
             }
+            let lo = col.iter().position(|v| *v != 0.0).unwrap_or(m);
+            let hi = col.iter().rposition(|v| *v != 0.0).map_or(lo, |r| r + 1);
+            self.wq_rows[i] = (lo, hi);
         }
         self.h = 0.0;
         if self.lu.factor() {
@@ -78,10 +85,11 @@ impl StageMatrix {
         }
         let (bq, rest) = b.split_at_mut(nq);
         self.rq.copy_from_slice(bq);
-        for (i, col) in self.wq.chunks_exact(m).enumerate() {
-            let ri = self.rq[i];
+        // Only the rows where W_vq can be nonzero: adding ri·0 changes nothing, and a
+        // non-finite ri still makes u_q non-finite below, so the step still fails.
+        for ((col, &(lo, hi)), &ri) in self.wq.chunks_exact(m).zip(&self.wq_rows).zip(&self.rq) {
             if ri != 0.0 {
-                for (x, w) in rest.iter_mut().zip(col) {
+                for (x, w) in rest[lo..hi].iter_mut().zip(&col[lo..hi]) {
                     *x += ri * w;
                 }
             }

@@ -4,9 +4,9 @@
 mod analysis;
 mod config;
 mod errors;
-mod wind;
 mod plant;
 mod sim;
+mod wind;
 
 #[pyo3::pymodule]
 mod _core {

@@ -394,20 +394,7 @@ impl PolarConfig {
             ("cd", &self.alpha_cd_deg, &self.cd_values),
         ] {
             let field = format!("{path}.{name}_values");
-            if x.len() != y.len() {
-                return Err(Error::config(
-                    field,
-                    format!("{} angles, {} values", x.len(), y.len()),
-                    "tables of equal length",
-                ));
-            }
-            if x.len() < 4 {
-                return Err(Error::config(
-                    field,
-                    format!("{} points", x.len()),
-                    "at least 4 points",
-                ));
-            }
+            crate::aero::spline::check_table_shape(&field, x, y)?;
             for (i, &a) in x.iter().enumerate() {
                 check_range(&format!("{path}.alpha_{name}_deg[{i}]"), a, -360.0, 360.0)?;
             }

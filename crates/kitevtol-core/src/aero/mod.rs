@@ -1,7 +1,7 @@
 //! Aerodynamic coefficients of the kite: the polar tables and their interpolation.
 
 mod polar;
-mod spline;
+pub(crate) mod spline;
 
 pub use polar::Polar;
 pub use spline::CubicSpline;

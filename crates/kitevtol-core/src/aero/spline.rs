@@ -80,7 +80,9 @@ impl CubicSpline {
     }
 }
 
-fn validate_table(field: &str, x: &[f64], y: &[f64]) -> Result<()> {
+/// Checks that a table has as many abscissae as values and at least the four points a
+/// not-a-knot spline needs; `field` names the table in the error.
+pub(crate) fn check_table_shape(field: &str, x: &[f64], y: &[f64]) -> Result<()> {
     if x.len() != y.len() {
         return Err(Error::config(
             field,
@@ -95,6 +97,11 @@ fn validate_table(field: &str, x: &[f64], y: &[f64]) -> Result<()> {
             "at least 4 points",
         ));
     }
+    Ok(())
+}
+
+fn validate_table(field: &str, x: &[f64], y: &[f64]) -> Result<()> {
+    check_table_shape(field, x, y)?;
     if let Some(v) = x.iter().chain(y).find(|v| !v.is_finite()) {
         return Err(Error::config(field, v, "finite numbers"));
     }

@@ -50,8 +50,16 @@ pub trait OdeSystem {
     }
 }
 
-/// Forward-difference Jacobian, column j perturbed by δ_j = √(ε·max(10⁻⁵, |x_j|)) as in
-/// Hairer and Wanner's RADAU5. Layout and arguments as [`OdeSystem::jacobian`].
+/// Finite-difference perturbation of a state component, δ_j = √(ε·max(10⁻⁵, |x_j|)) as in
+/// Hairer and Wanner's RADAU5 (shared by every finite-difference Jacobian, so that grouped
+/// ones equal the dense one bit for bit).
+#[inline]
+pub fn fd_step(x_j: f64) -> f64 {
+    (f64::EPSILON * x_j.abs().max(1e-5)).sqrt()
+}
+
+/// Forward-difference Jacobian, column j perturbed by [`fd_step`]. Layout and arguments as
+/// [`OdeSystem::jacobian`].
 pub fn forward_difference_jacobian<S: OdeSystem + ?Sized>(
     sys: &S,
     t: f64,
@@ -65,7 +73,7 @@ pub fn forward_difference_jacobian<S: OdeSystem + ?Sized>(
     let fp = &mut fp[..n];
     xp.copy_from_slice(x);
     for j in 0..n {
-        let delta = (f64::EPSILON * x[j].abs().max(1e-5)).sqrt();
+        let delta = fd_step(x[j]);
         let xj = x[j];
         xp[j] = xj + delta;
         let d = xp[j] - xj;

@@ -6,7 +6,7 @@
 //! published model); elevation, azimuth and the T frame are taken at B.
 
 use super::kite::PlateForces;
-use super::state::read3;
+use super::state::{StateLayout, read3};
 use super::system::{MAX_POINTS, Plant};
 use super::tether::{spring_energy, spring_tension};
 use crate::frames::{body_axes, elevation_azimuth, m_wb, m_wt, tangential_euler};
@@ -58,6 +58,42 @@ pub struct PlantOutputs {
     pub alpha: [f64; 3],
 }
 
+/// The kite's place and attitude from the particles (SPEC §1): elevation φ and azimuth λ of
+/// B, and roll Φ_t, pitch Θ_t, tangential heading Ψ_t of eq. 50 [rad].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Attitude {
+    /// Elevation φ (β) of B [rad].
+    pub elevation: f64,
+    /// Azimuth λ of B [rad].
+    pub azimuth: f64,
+    /// Roll Φ_t [rad].
+    pub roll: f64,
+    /// Pitch Θ_t [rad].
+    pub pitch: f64,
+    /// Tangential heading Ψ_t [rad].
+    pub heading: f64,
+}
+
+/// The [`Attitude`] of the kite in state `x` (layout `lay`); eq. 46-50 at the top particle B.
+pub fn attitude(lay: &StateLayout, x: &[f64]) -> Attitude {
+    let b = read3(x, lay.pos(lay.top()));
+    let (elevation, azimuth) = elevation_azimuth(&b);
+    let axes = body_axes(
+        &b,
+        &read3(x, lay.pos(lay.left())),
+        &read3(x, lay.pos(lay.right())),
+    );
+    let (roll, pitch, heading) =
+        tangential_euler(&m_wb(&axes).transpose(), &m_wt(elevation, azimuth));
+    Attitude {
+        elevation,
+        azimuth,
+        roll,
+        pitch,
+        heading,
+    }
+}
+
 impl<W: Wind> Plant<W> {
     /// The sensed outputs at time `t` for state `x` (allocates one scratch vector).
     pub fn outputs(&self, t: f64, x: &[f64]) -> PlantOutputs {
@@ -65,14 +101,13 @@ impl<W: Wind> Plant<W> {
         let mut dx = vec![0.0; lay.dim()];
         let diag = self.evaluate(t, x, &mut dx);
         let b = read3(x, lay.pos(lay.top()));
-        let (elevation, azimuth) = elevation_azimuth(&b);
-        let axes = body_axes(
-            &b,
-            &read3(x, lay.pos(lay.left())),
-            &read3(x, lay.pos(lay.right())),
-        );
-        let (roll, pitch, heading) =
-            tangential_euler(&m_wb(&axes).transpose(), &m_wt(elevation, azimuth));
+        let Attitude {
+            elevation,
+            azimuth,
+            roll,
+            pitch,
+            heading,
+        } = attitude(&lay, x);
         let r = self.params.drum_radius;
         PlantOutputs {
             kite_position: b,

@@ -103,7 +103,7 @@ impl Coloring {
         let fp = &mut fp[..n];
         xp.copy_from_slice(x);
         jac.fill(0.0);
-        let delta = |j: usize| (f64::EPSILON * x[j].abs().max(1e-5)).sqrt();
+        let delta = |j: usize| crate::integrate::fd_step(x[j]);
         let mut d = [0.0; MAX_POINTS];
         for group in &self.groups {
             for comp in 0..6 {

@@ -2,8 +2,8 @@
 //! alone (no right-hand side evaluation): heading Ψ_t and pitch Θ_t of the kite (eq. 50,
 //! from the particles as in [`crate::model::PlantOutputs`]) and the apparent wind speed at B.
 
-use crate::frames::{body_axes, elevation_azimuth, m_wb, m_wt, tangential_euler};
 use crate::model::Plant;
+use crate::model::attitude::{Attitude, attitude};
 use crate::model::state::read3;
 use crate::wind::Wind;
 use nalgebra::Vector3;
@@ -28,13 +28,7 @@ pub struct Sensed {
 pub fn sense<W: Wind>(plant: &Plant<W>, t: f64, x: &[f64]) -> Sensed {
     let lay = plant.layout();
     let b = read3(x, lay.pos(lay.top()));
-    let (elevation, azimuth) = elevation_azimuth(&b);
-    let axes = body_axes(
-        &b,
-        &read3(x, lay.pos(lay.left())),
-        &read3(x, lay.pos(lay.right())),
-    );
-    let (_, pitch, heading) = tangential_euler(&m_wb(&axes).transpose(), &m_wt(elevation, azimuth));
+    let Attitude { pitch, heading, .. } = attitude(&lay, x);
     let va = plant.wind.velocity(&b, t) - read3(x, lay.vel(lay.top()));
     Sensed {
         heading,

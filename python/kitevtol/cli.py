@@ -25,12 +25,13 @@ def config_cmd(source: str | None) -> None:
     click.echo(_core.config_to_toml(cfg.to_json()), nl=False)
 
 _FIGURES = {
-    "fig4_parking_map": ("figure4", "analysis"),
-    "fig5_reel_map_pitch0": ("figure5", "analysis"),
-    "fig6_reel_map_pitch-7.5": ("figure6", "analysis"),
-    "fig7_shear_profiles": ("shear_profiles", "wind"),
-    "fig9_release_altitude": ("release_altitude_map", "wind"),
+    "fig4_parking_map": "figure4",
+    "fig5_reel_map_pitch0": "figure5",
+    "fig6_reel_map_pitch-7.5": "figure6",
+    "fig7_shear_profiles": "shear_profiles",
+    "fig9_release_altitude": "release_altitude_map",
 }
+"""File name of each figure of ``kitevtol analyze`` → the ``kitevtol.plot`` function drawing it."""
 
 
 @cli.command("analyze")
@@ -55,21 +56,24 @@ def analyze_cmd(out_dir: str, as_json: bool, config_path: str | None, no_figures
         import matplotlib
 
         matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
         from . import plot
 
         folder = pathlib.Path(out_dir)
         folder.mkdir(parents=True, exist_ok=True)
         with click.progressbar(list(_FIGURES.items()), label="figures", file=sys.stderr) as items:
-            for name, (func, _) in items:
+            for name, func in items:
                 fig = getattr(plot, func)(cfg)
                 path = folder / f"{name}.png"
                 fig.savefig(path, dpi=120, bbox_inches="tight")
                 written.append(str(path))
-                import matplotlib.pyplot as plt
-
                 plt.close(fig)
     if as_json:
-        clean = lambda v: None if isinstance(v, float) and not math.isfinite(v) else v  # noqa: E731
+        def clean(v: object) -> object:
+            """JSON has no NaN: undefined numbers become null."""
+            return None if isinstance(v, float) and not math.isfinite(v) else v
+
         data = {
             "comparison": [{k: clean(v) for k, v in dataclasses.asdict(r).items()} for r in summary.rows],
             "drone": {k: clean(v) for k, v in dataclasses.asdict(summary.drone).items()},

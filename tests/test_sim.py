@@ -157,3 +157,16 @@ def test_hover_drone_carries_the_kite_in_calm_air() -> None:
     kite_weight = (cfg.kite.mass + cfg.kite.kcu_mass) * cfg.environment.gravity
     # The link carries the kite and KCU (143.3 N) plus a little of the hanging tether.
     assert kite_weight < r.link_force[-1] < 1.05 * kite_weight
+
+
+def test_reel_in_ends_at_the_minimal_tether_length_event() -> None:
+    # The minimal-length event is located on the dense output (event_tol 1e-12 s): the run
+    # stops with exactly the minimal length, between control samples, and logs the event.
+    r = kitevtol.simulate("reel_out", reel_speed=-1.0, min_tether_length=90.0, duration=30.0, w20=10.0, turbulence=False)
+    assert r.tether_length[-1] == pytest.approx(90.0, abs=1e-9)
+    # 10 m at 1 m/s after the 0.25 s ramp at 4 m/s² (0.125 s lost) and the speed loop's lag.
+    assert r.t[-1] == pytest.approx(10.125, abs=0.1)
+    assert r.metadata["events"] == [("minimal tether length", r.t[-1])]
+    with pytest.raises(kitevtol.ConfigError) as info:
+        kitevtol.simulate("parked", min_tether_length=150.0)
+    assert info.value.field == "min_tether_length"

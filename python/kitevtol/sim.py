@@ -114,6 +114,7 @@ def simulate(
     seed: int | None = None,
     tether_length: float = 100.0,
     reel_speed: float = 1.0,
+    min_tether_length: float = 10.0,
     steering: float = 0.0,
     steering_delay: float = 2.0,
     heading_command: float = 0.0,
@@ -151,6 +152,7 @@ def simulate(
         "segments": None if segments is None else int(segments),
         "tether_length": float(tether_length),
         "reel_speed": float(reel_speed),
+        "min_tether_length": float(min_tether_length),
         "steering": float(steering),
         "steering_delay": float(steering_delay),
         "heading_command": float(heading_command),
@@ -161,7 +163,7 @@ def simulate(
     if integrator:
         options["integrator"] = dict(integrator)
     # JSON has no NaN or infinity: name a non-finite argument here.
-    for key in ("duration", "control_rate", "output_rate", "tether_length", "reel_speed", "steering", "steering_delay", "heading_command", "hover_height"):
+    for key in ("duration", "control_rate", "output_rate", "tether_length", "reel_speed", "min_tether_length", "steering", "steering_delay", "heading_command", "hover_height"):
         if not math.isfinite(options[key]):
             raise ConfigError(f"invalid {key} = {options[key]}: must be finite", key, repr(options[key]), "finite")
     text = json.dumps(options)

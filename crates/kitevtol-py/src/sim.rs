@@ -52,6 +52,7 @@ pub fn simulate<'py>(
     meta.set_item("factorizations", s.factorizations)?;
     meta.set_item("accepted_steps", s.accepted)?;
     meta.set_item("rejected_steps", s.rejected)?;
+    meta.set_item("events", result.events.clone())?;
     out.set_item("metadata", meta)?;
     Ok(out)
 }

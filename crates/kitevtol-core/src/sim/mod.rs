@@ -10,6 +10,7 @@
 //! (turbulence off) at t = 0.
 
 pub mod cases;
+pub mod events;
 pub mod record;
 pub mod run;
 pub mod sense;
@@ -48,8 +49,11 @@ pub struct SimOptions {
     pub segments: Option<usize>,
     /// Initial (parked) tether length [m], in (0, 5000].
     pub tether_length: f64,
-    /// Reel-out speed set-point of the reel-out case [m/s], in [−10, 10].
+    /// Reel-out speed set-point of the reel-out case [m/s], in [−10, 10] (negative: reel-in).
     pub reel_speed: f64,
+    /// Minimal tether length [m], in (0, `tether_length`): a run that reels in stops when the
+    /// tether is this short (the end of a landing; `sim::events`).
+    pub min_tether_length: f64,
     /// Constant steering input u_s of the steering case [-], in [−1, 1].
     pub steering: f64,
     /// Time the steering case flies with heading control before the constant u_s is
@@ -76,6 +80,7 @@ impl Default for SimOptions {
             segments: None,
             tether_length: 100.0,
             reel_speed: 1.0,
+            min_tether_length: 10.0,
             steering: 0.0,
             steering_delay: 2.0,
             heading_command: 0.0,
@@ -116,6 +121,16 @@ impl SimOptions {
         }
         check_positive("tether_length", self.tether_length, 5000.0)?;
         check_range("reel_speed", self.reel_speed, -10.0, 10.0)?;
+        if !(self.min_tether_length.is_finite()
+            && self.min_tether_length > 0.0
+            && self.min_tether_length < self.tether_length)
+        {
+            return Err(Error::config(
+                "min_tether_length",
+                self.min_tether_length,
+                format!("in (0, tether_length = {})", self.tether_length),
+            ));
+        }
         check_range("steering", self.steering, -1.0, 1.0)?;
         check_range("steering_delay", self.steering_delay, 0.0, self.duration)?;
         check_range(

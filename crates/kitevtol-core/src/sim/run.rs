@@ -3,13 +3,14 @@
 use std::time::Instant;
 
 use super::cases::CaseControl;
+use super::events::{KITE_TOUCHDOWN, run_events};
 use super::record::Record;
 use super::sense::sense;
 use super::{Case, HOVER_ELEVATION, SimOptions};
 use crate::config::SystemConfig;
 use crate::control::hover::DroneHold;
 use crate::error::{Error, Result};
-use crate::integrate::{Events, Integrator, Stats};
+use crate::integrate::{Integrator, Stats, Stop};
 use crate::model::equilibrium::mast_state;
 use crate::model::state::{read3, write3};
 use crate::model::{Plant, PlantOptions, PlantParams, parked_state};
@@ -37,6 +38,8 @@ pub struct SimResult {
     pub setup_time: f64,
     /// Simulated time / `wall_time` [-].
     pub real_time_factor: f64,
+    /// The events that happened, by name, with their times [s] (`sim::events`).
+    pub events: Vec<(String, f64)>,
 }
 
 /// Runs `options.case` on the system `config` (both validated here).
@@ -66,7 +69,12 @@ pub fn simulate(config: &SystemConfig, options: &SimOptions) -> Result<SimResult
     };
     let lay = plant.layout();
     let mut integrator = Integrator::new(&options.integrator, lay.dim())?;
-    let mut events = Events::new(Vec::new());
+    let mut events = run_events(
+        lay,
+        plant.params.drum_radius,
+        plant.params.options.link.length,
+        options.min_tether_length,
+    );
     integrator.reset(0.0, &x0, &mut events)?;
     let setup_time = start.elapsed().as_secs_f64();
 
@@ -101,20 +109,32 @@ pub fn simulate(config: &SystemConfig, options: &SimOptions) -> Result<SimResult
         }
         integrator.inputs_changed();
         let t_next = (k + 1) as f64 * dt;
-        integrator.advance_to(&plant, t_next, &mut events)?;
-        let x = integrator.x();
-        check_state(t_next, x, &plant)?;
-        if (k + 1) % decimation == 0 {
-            let y = plant.outputs(t_next, x);
-            let w = kite_wind(t_next, &y);
+        let stop = integrator.advance_to(&plant, t_next, &mut events)?;
+        let (t_now, x) = (integrator.t(), integrator.x());
+        if let Stop::Event(hit) = stop
+            && hit.index == KITE_TOUCHDOWN
+        {
+            return Err(Error::Simulation {
+                t: hit.t,
+                reason: "the kite touched the ground (event located on the dense output)".into(),
+            });
+        }
+        check_state(t_now, x, &plant)?;
+        let finished = matches!(stop, Stop::Event(_));
+        if finished || (k + 1) % decimation == 0 {
+            let y = plant.outputs(t_now, x);
+            let w = kite_wind(t_now, &y);
             record.push(
-                t_next,
+                t_now,
                 &x[..npos],
                 &y,
                 w,
                 steering,
                 control.heading_reference(),
             );
+        }
+        if finished {
+            break;
         }
     }
     let wall_time = start.elapsed().as_secs_f64();
@@ -125,7 +145,12 @@ pub fn simulate(config: &SystemConfig, options: &SimOptions) -> Result<SimResult
         stats: integrator.stats(),
         wall_time,
         setup_time,
-        real_time_factor: options.duration / wall_time.max(1e-12),
+        real_time_factor: integrator.t() / wall_time.max(1e-12),
+        events: events
+            .log
+            .iter()
+            .map(|hit| (events.list()[hit.index].name.clone(), hit.t))
+            .collect(),
     })
 }
 

@@ -315,3 +315,27 @@ fn hovering_drone_carries_the_hanging_kite() {
     let kite_weight = (params.kcu_mass + params.kite.masses.iter().sum::<f64>()) * params.gravity;
     assert!(link > kite_weight);
 }
+
+#[test]
+fn reel_in_stops_at_the_minimal_tether_length() {
+    // Reel-in at 1 m/s from 100 m to 90 m in steady 10 m/s wind: the winch ramps at its
+    // 4 m/s² limit (0.25 s, losing 0.125 s against an instant start) and its speed loop
+    // (20 1/s) follows, so the 10 m are reeled in after ≈ 10.125 s (+ a few 0.05 s of loop
+    // lag). The minimal-length event is located on the dense output to event_tol = 1e-12 s,
+    // so the last sample holds 90 m to the integrator's accuracy, not to a control period.
+    let options = SimOptions {
+        case: Case::ReelOut,
+        duration: 30.0,
+        reel_speed: -1.0,
+        min_tether_length: 90.0,
+        ..SimOptions::default()
+    };
+    let r = simulate(&steady(10.0), &options).unwrap();
+    let t_end = *r.record.t.last().unwrap();
+    let l_end = *r.record.tether_length.last().unwrap();
+    assert!((l_end - 90.0).abs() < 1e-9, "l = {l_end}");
+    assert!((t_end - 10.125).abs() < 0.1, "t = {t_end}");
+    assert_eq!(r.events.len(), 1, "{:?}", r.events);
+    assert_eq!(r.events[0].0, "minimal tether length");
+    assert_eq!(r.events[0].1, t_end);
+}

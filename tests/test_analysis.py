@@ -11,7 +11,7 @@ matplotlib.use("Agg")
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from reference_equilibrium import Reference
 
@@ -188,6 +188,9 @@ def test_no_input_panics_or_returns_nan(v_w: float, v_ro: float, pitch: float) -
     v_ro=st.floats(-30.0, 30.0),
     pitch=st.floats(-math.pi / 2, math.pi / 2),
 )
+# Found by hypothesis: reeling out 5× faster than the wind, the α ↦ β map gave a root whose
+# apparent wind blows upwind (v_a,x < 0), which the reference (rightly) does not balance.
+@example(v_w=2.0, v_ro=10.0, pitch=-1.5)
 def test_every_returned_root_satisfies_the_reference_balance(v_w: float, v_ro: float, pitch: float) -> None:
     ref = Reference()
     for beta in analysis.equilibrium_elevations(v_w, v_ro, pitch):

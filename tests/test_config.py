@@ -109,3 +109,16 @@ def test_polar_matches_scipy_not_a_knot_spline() -> None:
     alpha = np.radians(np.linspace(-179.0, 179.0, 301))
     ref = interpolate.CubicSpline(np.radians(polar.alpha_cl_deg), polar.cl_values, bc_type="not-a-knot")
     np.testing.assert_allclose(polar.cl(alpha), ref(alpha), atol=1e-12)
+
+
+def test_non_finite_config_value_is_named_before_it_reaches_json() -> None:
+    # JSON has no NaN: the field is named here with its value, not a JSON parse position.
+    cfg = kitevtol.SystemConfig.default()
+    cfg.kite.polar.cd_values[3] = float("nan")
+    with pytest.raises(kitevtol.ConfigError) as info:
+        cfg.validate()
+    assert info.value.field == "kite.polar.cd_values[3]"
+    assert info.value.value == "nan"
+    with pytest.raises(kitevtol.ConfigError) as info:
+        kitevtol.SystemConfig.default().kite.polar.cl([0.1, float("nan")])
+    assert info.value.field == "alpha"

@@ -33,7 +33,7 @@ def test_numpy_rhs_agrees_with_rust(segments: int) -> None:
         if trial % 5 == 0:
             x[2] = -0.05  # a tether particle in the ground
         inp = dict(
-            steering=float(rng.uniform(-1.2, 1.2)),
+            steering=float(rng.uniform(-1.0, 1.0)),
             depower=float(rng.uniform(0.0, 0.2)),
             thrust=list(rng.normal(0.0, 300.0, 3)),
             disturbance=list(rng.normal(0.0, 5.0, 3)),
@@ -77,5 +77,16 @@ def test_bad_inputs_raise_config_errors() -> None:
     assert e.value.field == "x"
     with pytest.raises(kitevtol.ConfigError):
         plant.set_inputs(thrust=[1.0, 2.0])
+    # u_s beyond full steering is an error, not a silent clamp.
+    with pytest.raises(kitevtol.ConfigError) as e:
+        plant.set_inputs(steering=1.2)
+    assert e.value.field == "steering"
+    # A degenerate state (all points at the origin) has no spring directions: an error, not NaN.
+    with pytest.raises(kitevtol.ConfigError) as e:
+        plant.rhs(0.0, np.zeros(plant.dim))
+    assert e.value.field == "x"
+    with pytest.raises(kitevtol.ConfigError) as e:
+        Plant(cfg, segments=-1)
+    assert e.value.field == "segments"
     with pytest.raises(kitevtol.NoSolutionError):
         Plant(cfg, segments=6).parked_state(100.0)

@@ -121,7 +121,7 @@ def test_simulation_figure_draws_the_recorded_path() -> None:
 def test_heading_control_tolerates_a_wrong_c1(factor: float) -> None:
     # SPEC §6: c1 is a multiplicative uncertainty. Parked in the default turbulence for 30 s
     # with the controller's c1 off by ×0.5 / ×4 (loop gain ×2 / ×¼): measured |Ψ_t| ≤ 1.2° /
-    # 3.0° over 60 s (correct c1: 1.4°); the bound 5° is far below the open loop's > 90°.
+    # 3.0° over 60 s in the README's runs (correct c1: 1.4°); here 30 s; the bound 5° is far below the open loop's > 90°.
     r = kitevtol.simulate("parked", duration=30.0, heading={"c1": 0.15 * factor})
     assert np.abs(r.heading).max() < math.radians(5.0)
 
@@ -170,3 +170,15 @@ def test_reel_in_ends_at_the_minimal_tether_length_event() -> None:
     with pytest.raises(kitevtol.ConfigError) as info:
         kitevtol.simulate("parked", min_tether_length=150.0)
     assert info.value.field == "min_tether_length"
+
+
+def test_short_runs_of_other_cases_ignore_the_steering_delay() -> None:
+    # steering_delay only applies to the steering case: a 1 s parked run is valid.
+    r = kitevtol.simulate("parked", duration=1.0, turbulence=False)
+    assert r.t[-1] == pytest.approx(1.0, abs=1e-12)
+    with pytest.raises(kitevtol.ConfigError) as info:
+        kitevtol.simulate("steering", duration=1.0)
+    assert info.value.field == "steering_delay"
+    with pytest.raises(kitevtol.ConfigError) as info:
+        kitevtol.simulate("parked", duration="long")  # type: ignore[arg-type]
+    assert info.value.field == "duration"

@@ -20,6 +20,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _core
+from ._checks import scalar
 from .config import SystemConfig, resolve
 from .errors import ConfigError
 
@@ -34,14 +35,6 @@ __all__ = [
     "reel_map",
     "size_drone",
 ]
-
-
-def _scalar(name: str, value: float) -> float:
-    try:
-        out = float(value)
-    except (TypeError, ValueError):
-        raise ConfigError(f"{name} must be a real number, not {value!r}", name, repr(value), "a real number") from None
-    return out
 
 
 def _axis(name: str, values: npt.ArrayLike) -> npt.NDArray[np.float64]:
@@ -95,7 +88,7 @@ def equilibrium_elevations(
     [m/s] and pitch Θ_t [rad] (eq. 5-8), sorted ascending; empty when there is none."""
     cfg = resolve(config)
     return _core.equilibrium_elevations(
-        cfg.to_json(), _scalar("v_w", v_w), _scalar("v_ro", v_ro), _scalar("pitch", pitch)
+        cfg.to_json(), scalar("v_w", v_w), scalar("v_ro", v_ro), scalar("pitch", pitch)
     )
 
 
@@ -122,7 +115,7 @@ def reel_map(
     ``v_w`` and ``v_ro`` [m/s] at ``pitch`` [rad]; arrays of shape ``(len(v_w), len(v_ro))``."""
     cfg = resolve(config)
     winds, reels = _axis("v_w", v_w), _axis("v_ro", v_ro)
-    elevation, count = _core.reel_map(cfg.to_json(), winds, reels, _scalar("pitch", pitch))
+    elevation, count = _core.reel_map(cfg.to_json(), winds, reels, scalar("pitch", pitch))
     return EquilibriumMap(winds, reels, elevation, count)
 
 
@@ -132,7 +125,7 @@ def min_wind_speed(
     """The lowest wind speed with a feasible equilibrium, to 1e-6 m/s, and its elevation:
     ``(v_w [m/s], β [rad])``. Raises :class:`kitevtol.NoSolutionError` if none up to 60 m/s."""
     cfg = resolve(config)
-    v, beta = _core.min_wind_speed(cfg.to_json(), _scalar("pitch", pitch), _scalar("v_ro", v_ro))
+    v, beta = _core.min_wind_speed(cfg.to_json(), scalar("pitch", pitch), scalar("v_ro", v_ro))
     return v, beta
 
 
@@ -151,4 +144,4 @@ def landing_reel_speed(v_w: float, pitch: float = 0.0, config: SystemConfig | No
     Scans v_ro from 0 down to the winch's speed limit in 0.05 m/s steps and bisects the edge to
     1e-6 m/s. Raises NoSolutionError when not even the parked kite has such an equilibrium.
     """
-    return _core.landing_reel_speed(resolve(config).to_json(), _scalar("v_w", v_w), _scalar("pitch", pitch))
+    return _core.landing_reel_speed(resolve(config).to_json(), scalar("v_w", v_w), scalar("pitch", pitch))

@@ -13,6 +13,7 @@ from __future__ import annotations
 import copy
 import dataclasses
 import json
+import math
 import os
 import typing
 from typing import Any
@@ -21,6 +22,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _core
+from ._checks import finite_array
 from .errors import ConfigError
 
 
@@ -81,12 +83,16 @@ class PolarConfig(_Section):
     drag_factor: float
 
     def cl(self, alpha: npt.ArrayLike) -> npt.NDArray[np.float64]:
-        """Lift coefficient at angles of attack ``alpha`` [rad] (not-a-knot cubic spline)."""
-        return _core.polar_eval(json.dumps(self.to_dict()), "cl", np.asarray(alpha, dtype=np.float64))
+        """Lift coefficient at angles of attack ``alpha`` [rad] (not-a-knot cubic spline;
+        outside the table the end cubics are extrapolated)."""
+        return self._eval("cl", alpha)
 
     def cd(self, alpha: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """Drag coefficient at angles of attack ``alpha`` [rad], drag factor applied."""
-        return _core.polar_eval(json.dumps(self.to_dict()), "cd", np.asarray(alpha, dtype=np.float64))
+        return self._eval("cd", alpha)
+
+    def _eval(self, kind: str, alpha: npt.ArrayLike) -> npt.NDArray[np.float64]:
+        return _core.polar_eval(json.dumps(_checked(self.to_dict(), "kite.polar")), kind, finite_array("alpha", alpha))
 
 
 @dataclasses.dataclass(slots=True)
@@ -220,8 +226,9 @@ class SystemConfig(_Section):
         return cls.from_dict(json.loads(_core.default_config_json()))
 
     def to_json(self) -> str:
-        """The configuration as JSON text (the form the engine reads)."""
-        return json.dumps(self.to_dict())
+        """The configuration as JSON text (the form the engine reads); a non-finite number
+        raises ConfigError naming its field (JSON cannot carry it to the engine's check)."""
+        return json.dumps(_checked(self.to_dict(), ""))
 
     def validate(self) -> SystemConfig:
         """Checks every field in the engine; raises ConfigError naming the first bad one."""
@@ -240,6 +247,20 @@ class SystemConfig(_Section):
         text = _core.config_to_toml(self.to_json())
         with open(path, "w", encoding="utf-8") as fh:
             fh.write(text)
+
+
+def _checked(data: dict[str, Any], path: str) -> dict[str, Any]:
+    """``data`` unchanged if every float in it is finite; else ConfigError naming the field."""
+    for key, value in data.items():
+        field = f"{path}.{key}" if path else key
+        if isinstance(value, dict):
+            _checked(value, field)
+        values = value if isinstance(value, list) else [value]
+        for i, v in enumerate(values):
+            if isinstance(v, float) and not math.isfinite(v):
+                name = f"{field}[{i}]" if isinstance(value, list) else field
+                raise ConfigError(f"invalid {name} = {v}: must be finite", name, str(v), "a finite number")
+    return data
 
 
 def resolve(config: SystemConfig | None) -> SystemConfig:

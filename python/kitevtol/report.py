@@ -35,8 +35,9 @@ def _first(roots: np.ndarray, pick: str = "low") -> float:
     return float(roots.min() if pick == "low" else roots.max())
 
 
-def paper_comparison(config: SystemConfig | None = None) -> list[Row]:
-    """Every number of SPEC §2-4 that the steady-state toolkit can reproduce, paper vs ours."""
+def paper_comparison(config: SystemConfig | None = None, sizing: analysis.DroneSizing | None = None) -> list[Row]:
+    """Every number of SPEC §2-4 that the steady-state toolkit can reproduce, paper vs ours
+    (``sizing``: the drone sizing of ``config`` if already computed)."""
     cfg = resolve(config)
     rows: list[Row] = []
     for pitch_deg, paper_v in ((0.0, 7.9), (-7.5, 6.2), (-20.0, 5.4)):
@@ -58,16 +59,16 @@ def paper_comparison(config: SystemConfig | None = None) -> list[Row]:
         rows.append(
             Row(f"fastest reel-in with elevation <= 90 deg at v_w = 8, pitch {pitch_deg:g}", "m/s", paper_v, analysis.landing_reel_speed(8.0, math.radians(pitch_deg), cfg))
         )
-    sizing = analysis.size_drone(cfg)
+    sizing = sizing or analysis.size_drone(cfg)
     rows += [
         Row("drone power (eq. 9 as printed)", "kW", 6.6, sizing.power / 1000.0),
         Row("battery mass", "kg", 2.5, sizing.battery_mass),
         Row("motor mass", "kg", 1.3, sizing.motor_mass),
         Row("drone mass", "kg", 4.3, sizing.drone_mass),
     ]
-    rows.append(Row("release altitude at W20 = 5 m/s, v_req = 8.0 m/s", "m", 126.0, float(wind.release_altitude(5.0, 8.0))))
-    rows.append(Row("release altitude at W20 = 5 m/s, v_req = 8.1 m/s", "m", 126.0, float(wind.release_altitude(5.0, 8.1))))
-    rows.append(Row("lowest W20 for h_r = 170 m", "m/s", 4.76, float(wind.min_w20(170.0, 8.0))))
+    rows.append(Row("release altitude at W20 = 5 m/s, v_req = 8.0 m/s", "m", 126.0, float(wind.release_altitude(5.0, 8.0, cfg))))
+    rows.append(Row("release altitude at W20 = 5 m/s, v_req = 8.1 m/s", "m", 126.0, float(wind.release_altitude(5.0, 8.1, cfg))))
+    rows.append(Row("lowest W20 for h_r = 170 m", "m/s", 4.76, float(wind.min_w20(170.0, 8.0, cfg))))
     return rows
 
 
@@ -87,9 +88,10 @@ DECISION_WINDS = (4.0, 5.0, 6.0, 7.0, 8.0, 10.0)
 def summary(config: SystemConfig | None = None) -> Summary:
     """Computes the whole summary for a configuration (default: the paper's system)."""
     cfg = resolve(config)
+    drone = analysis.size_drone(cfg)
     return Summary(
-        rows=paper_comparison(cfg),
-        drone=analysis.size_drone(cfg),
+        rows=paper_comparison(cfg, drone),
+        drone=drone,
         decisions={w: wind.launch_decision(w, cfg) for w in DECISION_WINDS},
     )
 

@@ -30,6 +30,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _core
+from ._checks import scalar, seed as check_seed
 from .config import SystemConfig, resolve
 from .errors import ConfigError
 
@@ -133,30 +134,28 @@ def simulate(
     name = _case_name(case)
     wind_changes: dict[str, Any] = {}
     if w20 is not None:
-        wind_changes["w20"] = float(w20)
+        wind_changes["w20"] = scalar("w20", w20)
     if seed is not None:
-        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 0 <= int(seed) < 2**64:
-            raise ConfigError(f"invalid seed = {seed!r}", "seed", repr(seed), "an integer in [0, 2^64)")
-        wind_changes["seed"] = int(seed)
+        wind_changes["seed"] = check_seed(seed)
     if turbulence is not None:
         wind_changes["turbulence"] = bool(turbulence)
     if wind_changes:
         cfg = cfg.replace(wind=wind_changes)
-    if segments is not None and (isinstance(segments, bool) or not isinstance(segments, (int, np.integer)) or segments < 0):
+    if segments is not None and (isinstance(segments, bool) or not isinstance(segments, (int, np.integer)) or segments < 1):
         raise ConfigError(f"invalid segments = {segments!r}", "segments", repr(segments), "an integer in [1, 64]")
     options: dict[str, Any] = {
         "case": name,
-        "duration": float(duration),
-        "control_rate": float(control_rate),
-        "output_rate": float(output_rate),
+        "duration": scalar("duration", duration),
+        "control_rate": scalar("control_rate", control_rate),
+        "output_rate": scalar("output_rate", output_rate),
         "segments": None if segments is None else int(segments),
-        "tether_length": float(tether_length),
-        "reel_speed": float(reel_speed),
-        "min_tether_length": float(min_tether_length),
-        "steering": float(steering),
-        "steering_delay": float(steering_delay),
-        "heading_command": float(heading_command),
-        "hover_height": float(hover_height),
+        "tether_length": scalar("tether_length", tether_length),
+        "reel_speed": scalar("reel_speed", reel_speed),
+        "min_tether_length": scalar("min_tether_length", min_tether_length),
+        "steering": scalar("steering", steering),
+        "steering_delay": scalar("steering_delay", steering_delay),
+        "heading_command": scalar("heading_command", heading_command),
+        "hover_height": scalar("hover_height", hover_height),
     }
     if heading:
         options["heading"] = dict(heading)

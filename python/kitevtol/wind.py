@@ -15,28 +15,15 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _core
+from ._checks import finite_array, scalar, seed as check_seed
 from .config import SystemConfig, resolve
 from .errors import ConfigError
 
 FOOT = 0.3048
 """One foot [m]."""
 
-_Z0_CATEGORY_C = 0.15 * FOOT
-
-
-def _finite(name: str, values: npt.ArrayLike) -> npt.NDArray[np.float64]:
-    """``values`` as a float array; ConfigError naming ``name`` unless every entry is finite."""
-    try:
-        arr = np.asarray(values, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ConfigError(f"{name} must be numbers, not {values!r}", name, repr(values), "finite numbers") from None
-    if not np.all(np.isfinite(arr)):
-        raise ConfigError(f"{name} must be finite, got {arr[~np.isfinite(arr)].ravel()[0]}", name, "non-finite", "finite numbers")
-    return arr
-
-
 def _z0(config: SystemConfig | None) -> float:
-    return _Z0_CATEGORY_C if config is None else resolve(config).wind.roughness_length
+    return resolve(config).wind.roughness_length
 
 
 def shear_speed(h: npt.ArrayLike, w20: float, config: SystemConfig | None = None) -> npt.NDArray[np.float64]:
@@ -47,7 +34,7 @@ def shear_speed(h: npt.ArrayLike, w20: float, config: SystemConfig | None = None
     come from ``config.wind`` (default: category C, hold). Above 1000 ft the 1000 ft value
     is held. Element-wise over ``h``.
     """
-    return _core.wind_shear_speed(resolve(config).to_json(), float(w20), _finite("h", h))
+    return _core.wind_shear_speed(resolve(config).to_json(), scalar("w20", w20), finite_array("h", h))
 
 
 def release_altitude(
@@ -59,7 +46,7 @@ def release_altitude(
     the log law, as the paper's Fig. 9 does. z0 from ``config`` (default 0.15 ft).
     W20 = 5 m/s gives 115 m with 8.0 m/s and 126 m (the paper's value) with 8.1 m/s.
     """
-    return _core.wind_release_altitude(np.asarray(w20, dtype=np.float64), float(v_required), _z0(config))
+    return _core.wind_release_altitude(finite_array("w20", w20), scalar("v_required", v_required), _z0(config))
 
 
 def min_w20(
@@ -67,7 +54,7 @@ def min_w20(
 ) -> npt.NDArray[np.float64]:
     """Smallest W20 [m/s] whose release altitude does not exceed ``h_max`` [m] (the inverse of
     :func:`release_altitude`; the paper's 4.76 m/s for 170 m)."""
-    return _core.wind_min_w20(np.asarray(h_max, dtype=np.float64), float(v_required), _z0(config))
+    return _core.wind_min_w20(finite_array("h_max", h_max), scalar("v_required", v_required), _z0(config))
 
 
 def turbulence_series(
@@ -80,9 +67,9 @@ def turbulence_series(
     reference/dryden.md §3 makes variance, spectrum and autocorrelation right for any ``dt``.
     The same ``seed`` gives the same bits on every run. ``speed = 0`` gives a frozen gust.
     """
-    if not (isinstance(seed, (int, np.integer)) and 0 <= seed < 2**64):
-        raise ConfigError(f"seed must be an integer in [0, 2**64), not {seed!r}", "seed", repr(seed), "an integer in [0, 2**64)")
-    return _core.wind_turbulence_series(float(w20), float(height), float(speed), float(dt), float(duration), int(seed))
+    return _core.wind_turbulence_series(
+        scalar("w20", w20), scalar("height", height), scalar("speed", speed), scalar("dt", dt), scalar("duration", duration), check_seed(seed)
+    )
 
 
 class WindField:
@@ -109,18 +96,18 @@ class WindField:
     __slots__ = ("_inner",)
 
     def __init__(self, config: SystemConfig | None = None, duration: float = 600.0) -> None:
-        self._inner = _core.WindField(resolve(config).to_json(), float(duration))
+        self._inner = _core.WindField(resolve(config).to_json(), scalar("duration", duration))
 
     def velocity(self, points: npt.ArrayLike, t: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """Wind velocity [m/s] in W at ``points`` (shape (3,) or (N, 3)) [m] and times ``t``
         [s] (a scalar or shape (N,)); returns shape (3,) or (N, 3)."""
-        p = _finite("points", points)
+        p = finite_array("points", points)
         single = p.ndim == 1
         p2 = np.ascontiguousarray(np.atleast_2d(p))
         if p2.ndim != 2 or p2.shape[1] != 3:
             raise ConfigError(f"points must have shape (3,) or (N, 3), not {p.shape}", "points", str(p.shape), "(3,) or (N, 3)")
         try:
-            times = np.ascontiguousarray(np.broadcast_to(_finite("t", t), (p2.shape[0],)))
+            times = np.ascontiguousarray(np.broadcast_to(finite_array("t", t), (p2.shape[0],)))
         except ValueError:
             shape = np.shape(t)
             raise ConfigError(f"t of shape {shape} does not match {p2.shape[0]} points", "t", str(shape), "a scalar or shape (N,)") from None
@@ -137,8 +124,10 @@ class WindField:
 
     def covers(self, point: npt.ArrayLike, t: float) -> bool:
         """Whether ``point`` [m] at ``t`` [s] lies in the generated span (else gusts are held)."""
-        x, y, z = (float(c) for c in np.asarray(point, dtype=np.float64))
-        return bool(self._inner.covers([x, y, z], float(t)))
+        p = finite_array("point", point)
+        if p.shape != (3,):
+            raise ConfigError(f"point must have shape (3,), not {p.shape}", "point", str(p.shape), "(3,)")
+        return bool(self._inner.covers(p.tolist(), scalar("t", t)))
 
 
 __all__ = ["FOOT", "LaunchDecision", "WindField", "launch_decision", "min_w20", "release_altitude", "shear_speed", "turbulence_series"]
@@ -176,8 +165,4 @@ def launch_decision(w20: float, config: SystemConfig | None = None, pitch: float
     3. The shear-model wind at that altitude must allow a parking equilibrium at ``pitch`` [rad].
     4. Landing reels in at :func:`kitevtol.analysis.landing_reel_speed` at that altitude.
     """
-    try:
-        value = float(w20)
-    except (TypeError, ValueError):
-        raise ConfigError(f"w20 must be a real number, not {w20!r}", "w20", repr(w20), "a real number") from None
-    return LaunchDecision(*_core.launch_decision(resolve(config).to_json(), value, float(pitch)))
+    return LaunchDecision(*_core.launch_decision(resolve(config).to_json(), scalar("w20", w20), scalar("pitch", pitch)))

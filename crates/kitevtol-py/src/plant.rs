@@ -12,7 +12,7 @@ use kitevtol_core::model::{
 };
 use kitevtol_core::wind::UniformWind;
 use nalgebra::Vector3;
-use numpy::{PyArray1, PyReadonlyArray1};
+use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -34,11 +34,12 @@ fn vec3(field: &str, v: &[f64]) -> PyResult<Vector3<f64>> {
 }
 
 fn finite(field: &str, v: f64) -> PyResult<f64> {
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        Err(to_py(Error::config(field, v, "a finite number")))
-    }
+    in_range(field, v, f64::NEG_INFINITY, f64::INFINITY)
+}
+
+fn in_range(field: &str, v: f64, min: f64, max: f64) -> PyResult<f64> {
+    kitevtol_core::error::check_range(field, v, min, max).map_err(to_py)?;
+    Ok(v)
 }
 
 impl Plant {
@@ -78,18 +79,15 @@ impl Plant {
     /// `aerodynamics=False` switches all air forces off (conservation checks).
     #[new]
     #[pyo3(signature = (config_json, segments = 6, wind = vec![0.0, 0.0, 0.0], aerodynamics = true))]
-    fn new(
-        config_json: &str,
-        segments: usize,
-        wind: Vec<f64>,
-        aerodynamics: bool,
-    ) -> PyResult<Self> {
+    fn new(config_json: &str, segments: i64, wind: Vec<f64>, aerodynamics: bool) -> PyResult<Self> {
         let cfg = parse(config_json)?;
         let wind = vec3("wind", &wind)?;
         let options = PlantOptions {
             aerodynamics,
             ..PlantOptions::default()
         };
+        let segments = usize::try_from(segments)
+            .map_err(|_| to_py(Error::config("segments", segments, "a positive integer")))?;
         let params = PlantParams::new(&cfg, segments, options).map_err(to_py)?;
         Ok(Self {
             inner: CorePlant::new(params, UniformWind(wind)),
@@ -132,7 +130,7 @@ impl Plant {
         self.inner.inputs = PlantInputs {
             winch,
             kite: KiteControls {
-                steering: finite("steering", steering)?,
+                steering: in_range("steering", steering, -1.0, 1.0)?,
                 depower: finite("depower", depower)?,
             },
             thrust: vec3("thrust", &thrust)?,
@@ -153,7 +151,15 @@ impl Plant {
         let x = self.state(&x)?;
         let mut dx = vec![0.0; x.len()];
         self.inner.rhs(finite("t", t)?, &x, &mut dx);
-        Ok(PyArray1::from_slice(py, &dx))
+        if dx.iter().any(|v| !v.is_finite()) {
+            // Coincident points (a zero-length spring or plate) have no direction.
+            return Err(to_py(Error::config(
+                "x",
+                "a degenerate state (coincident points)",
+                "a state whose connected points are apart",
+            )));
+        }
+        Ok(dx.into_pyarray(py))
     }
 
     /// The kite parked at `tether_length` [m] (static equilibrium at full stiffness): a dict

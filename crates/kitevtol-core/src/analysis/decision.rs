@@ -166,10 +166,14 @@ pub fn launch_decision(config: &SystemConfig, w20: f64, pitch: f64) -> Result<La
             pitch.to_degrees()
         )));
     };
-    let landing = if mast {
-        landing_reel_speed(&kite, v_r, pitch, config.winch.max_speed).unwrap_or(f64::NAN)
+    let (landing, landing_note) = if mast {
+        match landing_reel_speed(&kite, v_r, pitch, config.winch.max_speed) {
+            Ok(v) => (v, None),
+            Err(Error::NoSolution(why)) => (f64::NAN, Some(why)),
+            Err(e) => return Err(e),
+        }
     } else {
-        f64::NAN
+        (f64::NAN, None)
     };
     let path_angle = gamma.min(park);
     let mut reason = format!(
@@ -181,6 +185,9 @@ pub fn launch_decision(config: &SystemConfig, w20: f64, pitch: f64) -> Result<La
             "; path angle lowered to the parking elevation from {} deg",
             launch.path_angle_deg
         );
+    }
+    if let Some(why) = landing_note {
+        reason += &format!("; landing: {why}");
     }
     if !mast {
         reason += "; landing below W20,min,mast is not predictable (paper section VI)";

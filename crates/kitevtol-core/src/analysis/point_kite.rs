@@ -154,7 +154,8 @@ impl PointKite {
 
 impl Flow {
     /// The normalised tangential residual R / F_ref at `p`, or `None` where no equilibrium
-    /// geometry exists: no downwind-blowing apparent wind (|k sin c| ≥ 1) or the kite below
+    /// geometry exists: no downwind-blowing apparent wind (|k sin c| ≥ 1, or
+    /// v_w − v_ro cos β ≤ 0 on the branch taken) or the kite below
     /// the ground (β outside [0, π]). This is the hot loop of the maps: no transcendental call.
     #[inline]
     pub(crate) fn residual(&self, p: &AlphaPoint) -> Option<f64> {
@@ -169,6 +170,13 @@ impl Flow {
             return None;
         }
         let cos_b = p.cos_c * cos_l + p.sin_c * s;
+        // The velocity triangle fixes λ_a only up to the direction of v_a: the branch taken
+        // (cos λ_a ≥ 0) is the one where the apparent wind blows downwind, v_w − v_ro cos β > 0.
+        // Reeling out faster than that (e.g. v_w = 2, v_ro = 10 m/s) gives a β whose v_a
+        // blows upwind: no equilibrium of this model.
+        if self.v_w - self.v_ro * cos_b <= 0.0 {
+            return None;
+        }
         let va2 = self.v_w * self.v_w + self.v_ro * self.v_ro - 2.0 * self.v_w * self.v_ro * cos_b;
         let qs = self.half_rho_s * va2;
         Some((qs * (p.cd * p.sin_c - p.cl * p.cos_c) + self.weight * cos_b) * self.inv_force_scale)

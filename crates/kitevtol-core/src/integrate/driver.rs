@@ -90,11 +90,6 @@ impl Integrator {
         self.common().stats
     }
 
-    /// The step size the controller will try next [s] (0 before the first step).
-    pub fn next_step(&self) -> f64 {
-        self.common().h
-    }
-
     /// Sets the state to (t, x), forgetting cached derivatives, the Jacobian and the controller
     /// history (the step size is kept as a first guess). Events are re-armed at the next advance.
     pub fn reset(&mut self, t: f64, x: &[f64], events: &mut Events) -> Result<()> {

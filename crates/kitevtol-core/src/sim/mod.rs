@@ -132,7 +132,11 @@ impl SimOptions {
             ));
         }
         check_range("steering", self.steering, -1.0, 1.0)?;
-        check_range("steering_delay", self.steering_delay, 0.0, self.duration)?;
+        if self.case == Case::Steering {
+            check_range("steering_delay", self.steering_delay, 0.0, self.duration)?;
+        } else {
+            check_range("steering_delay", self.steering_delay, 0.0, f64::INFINITY)?;
+        }
         check_range(
             "heading_command",
             self.heading_command,

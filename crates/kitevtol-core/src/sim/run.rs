@@ -3,7 +3,7 @@
 use std::time::Instant;
 
 use super::cases::CaseControl;
-use super::events::{KITE_TOUCHDOWN, run_events};
+use super::events::{KITE_TOUCHDOWN, MIN_TETHER_LENGTH, run_events};
 use super::record::Record;
 use super::sense::sense;
 use super::{Case, HOVER_ELEVATION, SimOptions};
@@ -120,7 +120,8 @@ pub fn simulate(config: &SystemConfig, options: &SimOptions) -> Result<SimResult
             });
         }
         check_state(t_now, x, &plant)?;
-        let finished = matches!(stop, Stop::Event(_));
+        // The only other terminal event: the minimal tether length ends the run.
+        let finished = matches!(stop, Stop::Event(hit) if hit.index == MIN_TETHER_LENGTH);
         if finished || (k + 1) % decimation == 0 {
             let y = plant.outputs(t_now, x);
             let w = kite_wind(t_now, &y);

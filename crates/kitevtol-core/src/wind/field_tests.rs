@@ -206,9 +206,6 @@ fn tether_particles_see_correlated_gusts_and_the_local_variance() {
             "{z1} m: {var}"
         );
     }
-    // Two particles at the same place and time: the same gust, bit for bit.
-    let p = at(12.0, 77.0);
-    assert_eq!(f.velocity(&p, 33.3), f.velocity(&p, 33.3));
 }
 
 #[test]

@@ -21,7 +21,6 @@ fn mast_run(wind: f64, release: bool) -> (f64, f64, f64, f64) {
     let (s, mast) = mast_state(&calm, 10.5, &kcu).unwrap();
     let mut p = plant(&cfg, 6, PlantOptions::default(), wind);
     p.mast = Some(mast);
-    p.inputs.mast_attached = true;
     p.inputs.mast_attached = !release;
     let mut x = s.state.clone();
     rk4(&p, 0.0, &mut x, 1e-4, 10_000, |_, _| {});

@@ -255,7 +255,8 @@ fn full_steering_crashes_into_a_simulation_error() {
     match simulate(&steady(8.0), &options) {
         Err(Error::Simulation { t, reason }) => {
             assert!(t > 2.0 && t < 60.0, "{t}");
-            assert!(reason.contains("ground"), "{reason}");
+            // The touchdown event located on the dense output, not the per-sample fallback.
+            assert!(reason.contains("dense output"), "{reason}");
         }
         other => panic!("expected a simulation error, got {other:?}"),
     }

@@ -38,7 +38,8 @@ fn build(py: Python<'_>, err: &Error) -> PyResult<PyErr> {
 }
 
 /// Runs `work` without the GIL (inputs must already be Rust values) and converts its error.
-/// Long loops inside `work` check for Ctrl-C through their own cancellation hooks.
+/// Without the GIL the work cannot see Ctrl-C; every call is bounded instead (simulations to
+/// 3600 s simulated), and a pending Ctrl-C is raised when it returns.
 pub fn detached<T: Send>(
     py: Python<'_>,
     work: impl Send + FnOnce() -> kitevtol_core::Result<T>,

@@ -1,7 +1,7 @@
 """Figures of the paper, drawn with matplotlib (imported lazily, inside each function).
 
-Every function takes an optional ``ax`` (or creates a figure) and returns the matplotlib
-Figure, so scripts and the ``kitevtol`` command can save it.
+Every function returns the matplotlib Figure, so scripts and the ``kitevtol`` command can
+save it; the single-panel ones also take an optional ``ax`` to draw into.
 """
 
 from __future__ import annotations

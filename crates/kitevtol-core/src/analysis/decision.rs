@@ -241,6 +241,16 @@ mod tests {
     }
 
     #[test]
+    fn path_angle_is_lowered_to_a_lower_parking_elevation() {
+        // At a strongly negative pitch the kite parks below the configured γ_l = 72°: the
+        // path angle must then be the parking elevation, and the reason must say so.
+        let d = launch_decision(&SystemConfig::default(), 10.0, (-20f64).to_radians()).unwrap();
+        assert!(d.parking_elevation < 72f64.to_radians(), "{d:?}");
+        assert_eq!(d.path_angle, d.parking_elevation);
+        assert!(d.reason.contains("lowered"), "{}", d.reason);
+    }
+
+    #[test]
     fn landing_speed_is_the_edge_of_the_feasible_reel_in_range() {
         let cfg = SystemConfig::default();
         let kite = PointKite::new(&cfg).unwrap();

@@ -390,4 +390,33 @@ mod tests {
         assert_eq!(ALLOCATIONS.with(|c| c.get()), before + 1);
         drop(v);
     }
+
+    #[test]
+    fn rhs_in_the_turbulent_wind_field_does_not_allocate() {
+        // The simulator's plant: the default WindField (shear + Dryden turbulence) queried by
+        // every body, and the grouped Jacobian the stiff integrator calls.
+        let cfg = SystemConfig::default();
+        let field = crate::wind::WindField::new(&cfg.wind, 10.0).unwrap();
+        let params = PlantParams::new(&cfg, 6, PlantOptions::default()).unwrap();
+        // The start as the simulator makes it: parked in the mean wind (no static state exists
+        // in a frozen gust field), then the gusts.
+        let mut mean = cfg.wind.clone();
+        mean.turbulence = false;
+        let mean_field = crate::wind::WindField::new(&mean, 10.0).unwrap();
+        let x = parked_state(&Plant::new(params.clone(), &mean_field), 100.0)
+            .unwrap()
+            .state;
+        let mut plant = Plant::new(params, &field);
+        plant.inputs.winch = WinchInput::Speed(1.0);
+        let n = plant.dim();
+        let (mut dx, mut jac, mut scratch) = (vec![0.0; n], vec![0.0; n * n], vec![0.0; 2 * n]);
+        plant.rhs(0.0, &x, &mut dx);
+        let fx = dx.clone();
+        let before = ALLOCATIONS.with(|c| c.get());
+        for k in 0..100 {
+            plant.rhs(k as f64 * 1e-2, &x, &mut dx);
+        }
+        plant.jacobian(0.0, &x, &fx, &mut jac, &mut scratch);
+        assert_eq!(ALLOCATIONS.with(|c| c.get()), before);
+    }
 }

@@ -216,14 +216,7 @@ fn maps_agree_with_scalar_calls_for_any_thread_count() {
             .map(|e| e.elevation)
             .collect()
     });
-    let one = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .unwrap();
-    let four = rayon::ThreadPoolBuilder::new()
-        .num_threads(4)
-        .build()
-        .unwrap();
+    let (one, four) = (crate::pool(1), crate::pool(4));
     let a = one.install(|| reel_map(&k, &winds, &reels, pitch).unwrap());
     let b = four.install(|| reel_map(&k, &winds, &reels, pitch).unwrap());
     assert_eq!(a.root_count, b.root_count);

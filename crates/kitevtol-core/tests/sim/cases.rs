@@ -104,14 +104,7 @@ fn same_seed_same_bits_other_seed_other_run() {
     let b = simulate(&cfg, &options).unwrap().record;
     assert_eq!(a, b); // bit for bit, every column
     // The same bits for any thread count (the wind field is generated in parallel).
-    let one = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .unwrap();
-    let four = rayon::ThreadPoolBuilder::new()
-        .num_threads(4)
-        .build()
-        .unwrap();
+    let (one, four) = (crate::pool(1), crate::pool(4));
     assert_eq!(one.install(|| simulate(&cfg, &options)).unwrap().record, a);
     assert_eq!(four.install(|| simulate(&cfg, &options)).unwrap().record, a);
     let mut other = cfg.clone();

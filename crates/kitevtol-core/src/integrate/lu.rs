@@ -5,6 +5,14 @@
 //! column updates (axpy) on contiguous memory: no floating-point reduction chains, which
 //! made a row-major (dot-product) solve ~10× slower at n ≈ 70 (measured with `perf`).
 
+/// Threshold partial pivoting: the diagonal stays the pivot unless the largest entry below it
+/// is more than 1/PIVOT_THRESHOLD times larger (threshold pivoting, as in the sparse solvers
+/// MA48 and UMFPACK, Duff, Erisman and Reid, "Direct methods for sparse matrices", §5.4): row
+/// swaps would widen the band, and the stage matrices of a mechanical system, M⁻¹ times a
+/// nearly symmetric positive definite M/(γh) + C + K·γh, rarely need them. The growth of the
+/// entries stays bounded by (1 + 1/PIVOT_THRESHOLD) per elimination step.
+pub const PIVOT_THRESHOLD: f64 = 0.1;
+
 /// P A = L U of an n×n matrix, stored column-major in place (L unit lower, U upper).
 #[derive(Debug, Clone)]
 pub struct DenseLu {
@@ -18,6 +26,9 @@ pub struct DenseLu {
     l_end: Vec<usize>,
     /// Column j of U is zero in rows [0, u_start[j]).
     u_start: Vec<usize>,
+    /// 1/U_jj: the back substitution multiplies (a division on its critical path per row
+    /// made the solve ~2× slower).
+    inv_diag: Vec<f64>,
 }
 
 /// End of the nonzero run of `col` (rows `from..`) before the border `band_end`: the
@@ -46,6 +57,7 @@ impl DenseLu {
             band_end: n - border.min(n),
             l_end: vec![n; n],
             u_start: vec![0; n],
+            inv_diag: vec![0.0; n],
         }
     }
 
@@ -71,6 +83,9 @@ impl DenseLu {
             }
             if best == 0.0 || !best.is_finite() {
                 return false;
+            }
+            if col[k].abs() >= PIVOT_THRESHOLD * best {
+                p = k;
             }
             self.piv[k] = p;
             if p != k {
@@ -102,6 +117,7 @@ impl DenseLu {
         for (j, col) in a.chunks_exact(n).enumerate() {
             self.l_end[j] = band_end_of(col, j + 1, self.band_end);
             self.u_start[j] = col[..j].iter().position(|v| *v != 0.0).unwrap_or(j);
+            self.inv_diag[j] = 1.0 / col[j];
         }
         true
     }
@@ -130,7 +146,7 @@ impl DenseLu {
             }
         }
         for j in (0..n).rev() {
-            b[j] /= a[j * n + j];
+            b[j] *= self.inv_diag[j];
             let bj = b[j];
             if bj != 0.0 {
                 let s = self.u_start[j];
@@ -174,14 +190,15 @@ mod tests {
         assert!(!sing.factor());
     }
 
-    /// A banded matrix (bandwidth 3) with two dense border rows and columns, weak diagonal so
-    /// that partial pivoting swaps rows: the skipping factorisation solves it like nalgebra
-    /// (1e-12 relative; the matrix is well conditioned, this is rounding).
-    #[test]
-    fn banded_with_border_solves_like_nalgebra() {
+    /// A banded matrix (bandwidth 3) with two dense border rows and columns, the diagonal
+    /// `diag` and off-diagonal entries in [−5, 5]: the skipping factorisation solves it like
+    /// nalgebra (1e-12 relative; the matrices are well conditioned, this is rounding), and
+    /// returns how many rows it swapped.
+    fn banded_case(diag: f64) -> usize {
         let (n, border) = (20, 2);
         let m = nalgebra::DMatrix::from_fn(n, n, |i, j| {
-            let v = ((i * 7 + j * 3) % 11) as f64 - 5.0 + if i == j { 0.5 } else { 0.0 };
+            let v = ((i * 7 + j * 3) % 11) as f64 - 5.0;
+            let v = if i == j { diag } else { v };
             let in_band = i.abs_diff(j) <= 3;
             if in_band || i >= n - border || j >= n - border {
                 v
@@ -197,7 +214,6 @@ mod tests {
             }
         }
         assert!(lu.factor());
-        assert!((0..n).any(|k| lu.piv[k] != k), "pivoting exercised");
         let mut x: Vec<f64> = b.iter().copied().collect();
         lu.solve(&mut x);
         let x_ref = m.clone().lu().solve(&b).unwrap();
@@ -210,5 +226,15 @@ mod tests {
                 x_ref[i]
             );
         }
+        (0..n).filter(|&k| lu.piv[k] != k).count()
+    }
+
+    /// A weak diagonal (0.3, against off-diagonal entries up to 5) makes threshold pivoting
+    /// swap rows; a dominant one (41 > the 8 off-diagonal entries of a row or column, at
+    /// most 5 each) keeps every diagonal pivot and with it the band.
+    #[test]
+    fn banded_with_border_solves_like_nalgebra() {
+        assert!(banded_case(0.3) > 0, "pivoting exercised");
+        assert_eq!(banded_case(41.0), 0);
     }
 }

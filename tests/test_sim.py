@@ -159,6 +159,17 @@ def test_hover_drone_carries_the_kite_in_calm_air() -> None:
     assert kite_weight < r.link_force[-1] < 1.05 * kite_weight
 
 
+def test_hover_start_in_wind_hangs_the_tether_free_of_the_ground() -> None:
+    # Without tether_length the hover case takes the lift-off length: the catenary from the
+    # winch to the KCU (30 m high at 60° elevation, 17.32 m out) with its vertex at the winch,
+    # a = 7.59 m, length a·sinh(17.32/a) = 36.81 m (closed form, checked with SciPy brentq).
+    r = kitevtol.simulate("hover", duration=2.0, w20=4.0, turbulence=False, hover_height=30.0)
+    assert r.tether_length[0] == pytest.approx(36.81, abs=0.01)
+    tether = [i for i, name in enumerate(r.point_names) if name.startswith("tether")]
+    assert (r.positions[0, tether, 2] > 0.0).all()
+    assert r.metadata["events"][0][0] == "link taut"
+
+
 def test_reel_in_ends_at_the_minimal_tether_length_event() -> None:
     # The minimal-length event is located on the dense output (event_tol 1e-12 s): the run
     # stops with exactly the minimal length, between control samples, and logs the event.

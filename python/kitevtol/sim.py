@@ -10,10 +10,14 @@ x downwind, z up) and metadata. Cases:
   u_s, open loop (to identify c1 of the turn-rate law, :func:`identify_c1`);
 * ``"hover"``: the drone holds its position (PID with gravity and load feed-forward) with
   the kite hanging on the link below it, the KCU starting at ``hover_height`` and elevation
-  60°, the tether hanging from the held winch (start: the plant's mast solver; it converges
-  for slack tethers, e.g. 100 m at 30 m height in calm air).
+  60°, the tether hanging from the held winch in the mean wind (start: the plant's mast
+  solver). Without ``tether_length`` the tether has the lift-off length (36.8 m at 30 m): it
+  leaves the winch horizontally and hangs free of the ground, in calm air and in wind. A
+  longer tether lies partly on the ground; the start then converges in calm air (e.g. 100 m
+  at 30 m) but may fail in wind with a ``NoSolutionError``.
 
-The other runs start from the parked equilibrium at ``tether_length`` in the mean wind. The wind
+The other runs start from the parked equilibrium at ``tether_length`` (default 100 m) in the
+mean wind. The wind
 is the configuration's (shear, Dryden turbulence on by default); ``w20`` and ``seed``
 override ``config.wind.w20`` / ``config.wind.seed``. Runs are bounded (duration ≤ 3600 s
 simulated); Ctrl-C is seen when a run returns.
@@ -113,7 +117,7 @@ def simulate(
     config: SystemConfig | None = None,
     w20: float | None = None,
     seed: int | None = None,
-    tether_length: float = 100.0,
+    tether_length: float | None = None,
     reel_speed: float = 1.0,
     min_tether_length: float = 10.0,
     steering: float = 0.0,
@@ -149,7 +153,7 @@ def simulate(
         "control_rate": scalar("control_rate", control_rate),
         "output_rate": scalar("output_rate", output_rate),
         "segments": None if segments is None else int(segments),
-        "tether_length": scalar("tether_length", tether_length),
+        "tether_length": None if tether_length is None else scalar("tether_length", tether_length),
         "reel_speed": scalar("reel_speed", reel_speed),
         "min_tether_length": scalar("min_tether_length", min_tether_length),
         "steering": scalar("steering", steering),
@@ -163,7 +167,7 @@ def simulate(
         options["integrator"] = dict(integrator)
     # JSON has no NaN or infinity: name a non-finite argument here.
     for key in ("duration", "control_rate", "output_rate", "tether_length", "reel_speed", "min_tether_length", "steering", "steering_delay", "heading_command", "hover_height"):
-        if not math.isfinite(options[key]):
+        if options[key] is not None and not math.isfinite(options[key]):
             raise ConfigError(f"invalid {key} = {options[key]}: must be finite", key, repr(options[key]), "finite")
     text = json.dumps(options)
     raw = _core.simulate(cfg.to_json(), text)

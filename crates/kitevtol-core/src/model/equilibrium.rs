@@ -36,7 +36,9 @@ pub struct ParkedState {
 
 /// Largest accepted residual per point [N].
 const TOLERANCE: f64 = 1e-6;
-const MAX_ITERATIONS: usize = 200;
+/// Most solver iterations of the smooth first stage (two-sided tether), and of the second.
+/// A hanging tether in wind needs up to ~320 in the second (measured, 6 segments).
+const MAX_ITERATIONS: [usize; 2] = [200, 1000];
 
 /// The kite parked at tether length `tether_length` [m] in the plant's wind (at t = 0), with
 /// the current inputs (steering, depower; the mast and the link are ignored). The drone rests
@@ -255,10 +257,10 @@ fn solve_in_stages<W: Wind>(
     free: std::ops::Range<usize>,
 ) -> Result<ParkedState> {
     p.tension_only = false;
-    let (start, used) =
-        solve(p, x0.clone(), free.clone()).map_or((x0, 0), |s| (s.state, s.iterations));
+    let (start, used) = solve(p, x0.clone(), free.clone(), MAX_ITERATIONS[0])
+        .map_or((x0, 0), |s| (s.state, s.iterations));
     p.tension_only = true;
-    let mut solved = solve(p, start, free)?;
+    let mut solved = solve(p, start, free, MAX_ITERATIONS[1])?;
     solved.iterations += used;
     Ok(solved)
 }
@@ -272,6 +274,7 @@ fn solve<W: Wind>(
     p: &PlantRef<'_, W>,
     mut x: Vec<f64>,
     free: std::ops::Range<usize>,
+    max_iterations: usize,
 ) -> Result<ParkedState> {
     let lay = p.layout();
     let m = 3 * free.len();
@@ -289,7 +292,7 @@ fn solve<W: Wind>(
             .fold(0.0, f64::max)
     };
     let mut dtau = 0.01;
-    for it in 0..MAX_ITERATIONS {
+    for it in 0..max_iterations {
         let res = max_point(&r);
         if res <= TOLERANCE {
             return Ok(finish(p, x, res, it));
@@ -335,7 +338,7 @@ fn solve<W: Wind>(
         }
     }
     Err(Error::NoSolution(format!(
-        "static equilibrium not found in {MAX_ITERATIONS} iterations (residual {:.3e} N): \
+        "static equilibrium not found in {max_iterations} iterations (residual {:.3e} N): \
          is there a parking equilibrium in this wind?",
         max_point(&r)
     )))

@@ -103,9 +103,47 @@ impl Chain {
     }
 }
 
+/// Length [m] of the inextensible catenary from the origin to `top` whose lowest point is
+/// the origin (it leaves the origin horizontally): z = a (cosh(d/a) − 1) at the horizontal
+/// distance d, length a sinh(d/a). A tether hanging from a winch on the ground to `top`
+/// lies partly on the ground when it is longer (the mooring-line catenary); a vertical `top`
+/// gives its height.
+pub fn lift_off_length(top: &Vector3<f64>) -> f64 {
+    let (d, h) = (top.x.hypot(top.y), top.z.max(0.0));
+    if d <= 1e-12 * h.max(1.0) {
+        return h;
+    }
+    if h <= 0.0 {
+        return d;
+    }
+    // a (cosh(d/a) − 1) falls from ∞ to 0 as a grows: bisection on ln a.
+    let (mut lo, mut hi) = (1e-6 * d, 1e6 * d);
+    for _ in 0..200 {
+        let a = (lo * hi).sqrt();
+        if a * (d / a).cosh() - a > h {
+            lo = a
+        } else {
+            hi = a
+        }
+    }
+    let a = (lo * hi).sqrt();
+    a * (d / a).sinh()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// a = 10 m, d = 10 m: h = 10 (cosh 1 − 1), l = 10 sinh 1 (the closed form), and the
+    /// limits of a vertical and a horizontal top.
+    #[test]
+    fn lift_off_length_is_the_catenary_with_its_vertex_at_the_winch() {
+        let h = 10.0 * (1f64.cosh() - 1.0);
+        let l = lift_off_length(&Vector3::new(6.0, 8.0, h));
+        assert!((l - 10.0 * 1f64.sinh()).abs() < 1e-9, "{l}");
+        assert_eq!(lift_off_length(&Vector3::new(0.0, 0.0, 30.0)), 30.0);
+        assert_eq!(lift_off_length(&Vector3::new(12.0, 0.0, 0.0)), 12.0);
+    }
 
     #[test]
     fn chain_ends_at_the_origin_and_balances_forces() {

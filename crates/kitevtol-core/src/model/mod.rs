@@ -21,6 +21,7 @@ pub mod winch;
 pub use attitude::PlantOutputs;
 pub use equilibrium::{ParkedState, parked_state};
 pub use ground::Mast;
+pub use hanging::lift_off_length;
 pub use kite::KiteControls;
 pub use params::{GroundOptions, LinkOptions, PlantOptions, PlantParams};
 pub use state::StateLayout;

@@ -19,12 +19,25 @@ pub use cases::Case;
 pub use record::Record;
 pub use run::{SimResult, simulate};
 
+use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::config::path_error;
 use crate::control::HeadingParams;
 use crate::error::{Error, Result, check_positive, check_range};
 use crate::integrate::IntegratorOptions;
+
+/// Initial tether length of every case but hover when none is given [m].
+pub const DEFAULT_TETHER_LENGTH: f64 = 100.0;
+
+/// The hover case's default tether length [m] for a KCU at `hover_height` [m] and elevation
+/// [`HOVER_ELEVATION`]: the lift-off length of [`crate::model::lift_off_length`], at which
+/// the tether leaves the winch horizontally and hangs free of the ground (a longer one lies
+/// on the ground near the winch; the static start solver may then fail in wind).
+pub fn hover_tether_length(hover_height: f64) -> f64 {
+    let kcu = Vector3::new(hover_height / HOVER_ELEVATION.tan(), 0.0, hover_height);
+    crate::model::lift_off_length(&kcu)
+}
 
 /// Elevation of the KCU at the start of the hover case [rad] (60°).
 pub const HOVER_ELEVATION: f64 = std::f64::consts::FRAC_PI_3;
@@ -47,8 +60,10 @@ pub struct SimOptions {
     pub output_rate: f64,
     /// Tether segments n; `None` takes `config.tether.segments`.
     pub segments: Option<usize>,
-    /// Initial (parked) tether length [m], in (0, 5000].
-    pub tether_length: f64,
+    /// Initial tether length [m], in (0, 5000]; `None` (the default) takes
+    /// [`DEFAULT_TETHER_LENGTH`], or for the hover case the lift-off length
+    /// ([`hover_tether_length`]: the tether hangs free of the ground).
+    pub tether_length: Option<f64>,
     /// Reel-out speed set-point of the reel-out case [m/s], in [−10, 10] (negative: reel-in).
     pub reel_speed: f64,
     /// Minimal tether length [m], in (0, `tether_length`): a run that reels in stops when the
@@ -78,7 +93,7 @@ impl Default for SimOptions {
             control_rate: 20.0,
             output_rate: 20.0,
             segments: None,
-            tether_length: 100.0,
+            tether_length: None,
             reel_speed: 1.0,
             min_tether_length: 10.0,
             steering: 0.0,
@@ -119,16 +134,17 @@ impl SimOptions {
                 return Err(Error::config("segments", n, format!("in [{lo}, {hi}]")));
             }
         }
-        check_positive("tether_length", self.tether_length, 5000.0)?;
+        let tether_length = self.tether_length()?;
+        check_positive("tether_length", tether_length, 5000.0)?;
         check_range("reel_speed", self.reel_speed, -10.0, 10.0)?;
         if !(self.min_tether_length.is_finite()
             && self.min_tether_length > 0.0
-            && self.min_tether_length < self.tether_length)
+            && self.min_tether_length < tether_length)
         {
             return Err(Error::config(
                 "min_tether_length",
                 self.min_tether_length,
-                format!("in (0, tether_length = {})", self.tether_length),
+                format!("in (0, tether_length = {tether_length})"),
             ));
         }
         check_range("steering", self.steering, -1.0, 1.0)?;
@@ -144,11 +160,23 @@ impl SimOptions {
             std::f64::consts::PI,
         )?;
         if self.case == Case::Hover {
-            let max_height = 0.95 * self.tether_length * HOVER_ELEVATION.sin();
+            let max_height = 0.95 * tether_length * HOVER_ELEVATION.sin();
             check_positive("hover_height", self.hover_height, max_height)?;
         }
         self.heading.validate()?;
         self.integrator.validate()
+    }
+
+    /// The initial tether length [m]: the one given, else the default of the case.
+    pub fn tether_length(&self) -> Result<f64> {
+        match (self.tether_length, self.case) {
+            (Some(l), _) => Ok(l),
+            (None, Case::Hover) => {
+                check_positive("hover_height", self.hover_height, 1000.0)?;
+                Ok(hover_tether_length(self.hover_height))
+            }
+            (None, _) => Ok(DEFAULT_TETHER_LENGTH),
+        }
     }
 
     /// Control samples in the run.

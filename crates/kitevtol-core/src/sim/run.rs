@@ -63,7 +63,7 @@ pub fn simulate(config: &SystemConfig, options: &SimOptions) -> Result<SimResult
         (x0, Some(hold))
     } else {
         (
-            parked_state(&mean_plant, options.tether_length)?.state,
+            parked_state(&mean_plant, options.tether_length()?)?.state,
             None,
         )
     };
@@ -188,7 +188,7 @@ fn check_state<W: Wind>(t: f64, x: &[f64], plant: &Plant<W>) -> Result<()> {
 fn hover_start<W: Wind>(plant: &Plant<W>, options: &SimOptions) -> Result<(Vec<f64>, DroneHold)> {
     let h = options.hover_height;
     let kcu = Vector3::new(h / HOVER_ELEVATION.tan(), 0.0, h);
-    let (state, _mast) = mast_state(plant, options.tether_length, &kcu)?;
+    let (state, _mast) = mast_state(plant, options.tether_length()?, &kcu)?;
     let mut x0 = state.state;
     let lay = plant.layout();
     let p = &plant.params;

@@ -150,7 +150,7 @@ fn bad_inputs_are_config_errors() {
     assert_eq!(
         field(
             SimOptions {
-                tether_length: f64::NAN,
+                tether_length: Some(f64::NAN),
                 ..d()
             },
             &cfg
@@ -263,7 +263,7 @@ fn hovering_drone_carries_the_hanging_kite() {
     let options = SimOptions {
         case: Case::Hover,
         duration: 30.0,
-        tether_length: 100.0, // slack: the mast solver converges here (not at 40-50 m)
+        tether_length: Some(100.0), // slack, partly on the ground
         hover_height: 30.0,
         ..SimOptions::default()
     };
@@ -308,6 +308,60 @@ fn hovering_drone_carries_the_hanging_kite() {
     // The link carries at least the kite and KCU weight (plus part of the hanging tether).
     let kite_weight = (params.kcu_mass + params.kite.masses.iter().sum::<f64>()) * params.gravity;
     assert!(link > kite_weight);
+}
+
+#[test]
+fn hovering_drone_holds_the_kite_in_wind_with_the_tether_free_of_the_ground() {
+    // 4 m/s of the MIL-F-8785C shear at 20 ft, steady (below the 5.2-6.4 m/s the kite needs to
+    // park, so it hangs on the link): the default hover tether length is the lift-off
+    // length, so the tether hangs free of the ground and the static start converges in wind.
+    let mut cfg = SystemConfig::default();
+    cfg.wind.w20 = 4.0;
+    cfg.wind.turbulence = false;
+    let options = SimOptions {
+        case: Case::Hover,
+        duration: 60.0,
+        hover_height: 30.0,
+        ..SimOptions::default()
+    };
+    let length = options.tether_length().unwrap();
+    // KCU at 30 m and 60° elevation: chord 34.64 m, lift-off catenary a = 7.59 m.
+    assert!((36.0..37.5).contains(&length), "{length}");
+    let r = simulate(&cfg, &options).unwrap();
+    let rec = &r.record;
+    let pts = r.point_names.len();
+    let index = |name: &str| r.point_names.iter().position(|p| p == name).unwrap();
+    let at = |k: usize, i: usize| {
+        let o = (k * pts + i) * 3;
+        [rec.positions[o], rec.positions[o + 1], rec.positions[o + 2]]
+    };
+    let (drone, top) = (index("drone"), index("top"));
+    // At the start every tether particle is above the ground.
+    for j in 0..r.point_names.iter().filter(|p| p.starts_with("tether")).count() {
+        assert!(at(0, j)[2] > 0.0, "particle {j} at {:?}", at(0, j));
+    }
+    let n = rec.len();
+    let d0 = at(0, drone);
+    let drift = |k: usize| {
+        let d = at(k, drone);
+        ((d[0] - d0[0]).powi(2) + (d[1] - d0[1]).powi(2) + (d[2] - d0[2]).powi(2)).sqrt()
+    };
+    let worst_late = (n - 200..n).map(drift).fold(0.0f64, f64::max);
+    let offset = at(n - 1, top)[0] - at(n - 1, drone)[0];
+    eprintln!(
+        "hover in 4 m/s: tether {length:.3} m, drone drift over the last 10 s {worst_late:.3} m, \
+         kite {offset:.2} m downwind of the drone, link {:.1} N",
+        rec.link_force[n - 1]
+    );
+    // The start is static for the tether only: the kite, at rest under the drone, is caught
+    // by the wind and swings (drone up to 2.5 m off in the first 20 s, measured). The
+    // position hold then takes up the kite's drag: within 0.3 m of the start over the last
+    // 10 s (measured 0.07 m).
+    assert!(worst_late < 0.3, "{worst_late}");
+    // The drag blows the hanging kite downwind of the drone (0.88 m at 60 s), and the link
+    // stays taut.
+    assert!(offset > 0.2, "{offset}");
+    assert!(rec.link_force[n - 200..].iter().all(|&f| f > 0.0));
 }
 
 #[test]

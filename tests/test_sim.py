@@ -170,6 +170,23 @@ def test_hover_start_in_wind_hangs_the_tether_free_of_the_ground() -> None:
     assert r.metadata["events"][0][0] == "link taut"
 
 
+def test_warm_up_holds_the_winch_and_the_record_starts_after_it() -> None:
+    # Reel-out after a 5 s warm-up in steady 10 m/s: the winch is held during the warm-up and
+    # the kite stays in its parked equilibrium (length 100 m to 1e-6 m), then the run is the
+    # run without warm-up (5 s at 1 m/s after the 0.25 s ramp at 4 m/s²: 4.870 m; agreement to
+    # 1e-6 m, far above the 7e-14 m measured). The Rust test checks a turbulent record against
+    # the tail of a longer run bit for bit.
+    kw = dict(duration=5.0, w20=10.0, turbulence=False, reel_speed=1.0)
+    r = kitevtol.simulate("reel_out", warmup=5.0, **kw)
+    cold = kitevtol.simulate("reel_out", **kw)
+    assert r.t[0] == 0.0 and r.t[-1] == pytest.approx(5.0, abs=1e-9)
+    assert r.tether_length[0] == pytest.approx(100.0, abs=1e-6)
+    assert r.tether_length[-1] == pytest.approx(cold.tether_length[-1], abs=1e-6)
+    with pytest.raises(kitevtol.ConfigError) as info:
+        kitevtol.simulate("parked", warmup=-1.0)
+    assert info.value.field == "warmup"
+
+
 def test_reel_in_ends_at_the_minimal_tether_length_event() -> None:
     # The minimal-length event is located on the dense output (event_tol 1e-12 s): the run
     # stops with exactly the minimal length, between control samples, and logs the event.

@@ -90,13 +90,14 @@ def analyze_cmd(out_dir: str, as_json: bool, config_path: str | None, no_figures
 @cli.command("simulate")
 @click.argument("case", type=click.Choice(["parked", "reel-out", "steering", "hover"]))
 @click.option("--duration", type=float, default=60.0, show_default=True, help="Simulated time [s].")
+@click.option("--warmup", type=float, default=0.0, show_default=True, help="Flown before the record starts [s] (winch held, controllers on).")
 @click.option("--w20", type=float, default=None, help="Mean wind at 20 ft [m/s] (default: the configuration's).")
 @click.option("--seed", type=int, default=None, help="Turbulence seed (default: the configuration's).")
 @click.option("--reel-speed", type=float, default=1.0, show_default=True, help="Reel-out speed [m/s] (reel-out).")
 @click.option("--steering", type=float, default=0.1, show_default=True, help="Constant u_s (steering).")
 @click.option("--config", "config_path", type=click.Path(exists=True, dir_okay=False), help="System configuration (TOML).")
 @click.option("--json", "as_json", is_flag=True, help="Print the summary as JSON (radians, SI units).")
-def simulate_cmd(case: str, duration: float, w20: float | None, seed: int | None, reel_speed: float, steering: float, config_path: str | None, as_json: bool) -> None:
+def simulate_cmd(case: str, duration: float, warmup: float, w20: float | None, seed: int | None, reel_speed: float, steering: float, config_path: str | None, as_json: bool) -> None:
     """Simulate the parked kite (heading control), reel-out at an imposed speed, constant
     steering or the drone hovering with the kite on the link (calm air: --w20 0), and print the final state and the speed of the run."""
     import json
@@ -105,7 +106,7 @@ def simulate_cmd(case: str, duration: float, w20: float | None, seed: int | None
     from .sim import simulate
 
     cfg = SystemConfig.from_toml(config_path) if config_path else SystemConfig.default()
-    result = simulate(case, duration=duration, config=cfg, w20=w20, seed=seed, reel_speed=reel_speed, steering=steering)
+    result = simulate(case, duration=duration, warmup=warmup, config=cfg, w20=w20, seed=seed, reel_speed=reel_speed, steering=steering)
     summary = result.summary()
     if as_json:
         click.echo(json.dumps(summary, indent=2))

@@ -17,7 +17,10 @@ x downwind, z up) and metadata. Cases:
   at 30 m) but may fail in wind with a ``NoSolutionError``.
 
 The other runs start from the parked equilibrium at ``tether_length`` (default 100 m) in the
-mean wind. The wind
+mean wind. ``warmup`` seconds are flown first (winch held, controllers on, same wind field)
+and not recorded: the record's time 0 is the end of the warm-up, so a turbulent run no longer
+starts from the mean-wind equilibrium (a frozen gust field in general has no parked
+equilibrium; the kite would need steering to stand still). The wind
 is the configuration's (shear, Dryden turbulence on by default); ``w20`` and ``seed``
 override ``config.wind.w20`` / ``config.wind.seed``. Runs are bounded (duration ≤ 3600 s
 simulated); Ctrl-C is seen when a run returns.
@@ -114,6 +117,7 @@ def simulate(
     case: str = "parked",
     *,
     duration: float = 60.0,
+    warmup: float = 0.0,
     config: SystemConfig | None = None,
     w20: float | None = None,
     seed: int | None = None,
@@ -150,6 +154,7 @@ def simulate(
     options: dict[str, Any] = {
         "case": name,
         "duration": scalar("duration", duration),
+        "warmup": scalar("warmup", warmup),
         "control_rate": scalar("control_rate", control_rate),
         "output_rate": scalar("output_rate", output_rate),
         "segments": None if segments is None else int(segments),
@@ -166,7 +171,7 @@ def simulate(
     if integrator:
         options["integrator"] = dict(integrator)
     # JSON has no NaN or infinity: name a non-finite argument here.
-    for key in ("duration", "control_rate", "output_rate", "tether_length", "reel_speed", "min_tether_length", "steering", "steering_delay", "heading_command", "hover_height"):
+    for key in ("duration", "warmup", "control_rate", "output_rate", "tether_length", "reel_speed", "min_tether_length", "steering", "steering_delay", "heading_command", "hover_height"):
         if options[key] is not None and not math.isfinite(options[key]):
             raise ConfigError(f"invalid {key} = {options[key]}: must be finite", key, repr(options[key]), "finite")
     text = json.dumps(options)

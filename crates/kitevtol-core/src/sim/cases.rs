@@ -77,12 +77,13 @@ impl CaseControl {
         })
     }
 
-    /// Inputs for the sample [t, t + dt) from the measurements `y` at t.
+    /// Inputs for the sample [t, t + dt) from the measurements `y` at t (t < 0 in the
+    /// warm-up: winch held, the controllers of the case on, no open-loop steering yet).
     pub(super) fn update(&mut self, t: f64, y: &Sensed) -> CaseInputs {
         let v_a = y.apparent_speed;
         let winch = match self.case {
-            Case::ReelOut => WinchInput::Speed(self.reel_speed),
-            Case::Parked | Case::Steering | Case::Hover => WinchInput::Speed(0.0),
+            Case::ReelOut if t >= 0.0 => WinchInput::Speed(self.reel_speed),
+            _ => WinchInput::Speed(0.0),
         };
         if let Some(hold) = self.hover.as_mut() {
             let thrust = hold.update(self.dt, &y.drone_position, &y.drone_velocity);

@@ -51,6 +51,12 @@ pub struct SimOptions {
     /// Simulated time [s], in (0, 3600] (bounded so a run from Python ends in reasonable
     /// wall time: the GIL is released and Ctrl-C is seen when the run returns).
     pub duration: f64,
+    /// Warm-up before the recorded run [s], in [0, 600] (default 0): the system flies this
+    /// long first, winch held and controllers on, in the same wind field, and the record
+    /// starts after it (its time 0 is the end of the warm-up). In turbulence the start in the
+    /// mean wind's equilibrium is then forgotten (a frozen gust field has in general no
+    /// parked equilibrium: the kite would need steering to stand still).
+    pub warmup: f64,
     /// Control rate [Hz], in (0, 1000] (default 20): controllers run and inputs change at this
     /// rate. The heading loop's bandwidth is ≈ k_p = 1.5 rad/s (0.24 Hz); parked in turbulence
     /// for 60 s, 20, 50 and 100 Hz hold |Ψ_t| ≤ 1.38, 1.37, 1.37° (README "## Simulation"),
@@ -90,6 +96,7 @@ impl Default for SimOptions {
         Self {
             case: Case::Parked,
             duration: 60.0,
+            warmup: 0.0,
             control_rate: 20.0,
             output_rate: 20.0,
             segments: None,
@@ -118,6 +125,7 @@ impl SimOptions {
     /// Checks every field; errors name the field.
     pub fn validate(&self) -> Result<()> {
         check_positive("duration", self.duration, 3600.0)?;
+        check_range("warmup", self.warmup, 0.0, 600.0)?;
         check_positive("control_rate", self.control_rate, 1000.0)?;
         check_positive("output_rate", self.output_rate, self.control_rate)?;
         let ratio = self.control_rate / self.output_rate;
@@ -177,6 +185,11 @@ impl SimOptions {
             }
             (None, _) => Ok(DEFAULT_TETHER_LENGTH),
         }
+    }
+
+    /// Control samples of the warm-up.
+    pub fn warmup_samples(&self) -> usize {
+        (self.warmup * self.control_rate).round() as usize
     }
 
     /// Control samples in the run.

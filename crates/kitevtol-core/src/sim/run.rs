@@ -36,7 +36,7 @@ pub struct SimResult {
     pub wall_time: f64,
     /// Wall time of the wind field and the initial state [s].
     pub setup_time: f64,
-    /// Simulated time / `wall_time` [-].
+    /// Simulated time (warm-up included) / `wall_time` [-].
     pub real_time_factor: f64,
     /// The events that happened, by name, with their times [s] (`sim::events`).
     pub events: Vec<(String, f64)>,
@@ -48,13 +48,14 @@ pub fn simulate(config: &SystemConfig, options: &SimOptions) -> Result<SimResult
     options.validate()?;
     let start = Instant::now();
     let segments = options.segments.unwrap_or(config.tether.segments);
-    let wind = WindField::new(&config.wind, options.duration + WIND_MARGIN)?;
+    let span = options.warmup + options.duration + WIND_MARGIN;
+    let wind = WindField::new(&config.wind, span)?;
     let params = PlantParams::new(config, segments, PlantOptions::default())?;
     // The start: the parked equilibrium in the mean wind (shear without turbulence; a static
     // state in a frozen gust field need not exist, and the gusts are the run's business).
     let mut mean_wind = config.wind.clone();
     mean_wind.turbulence = false;
-    let mean_field = WindField::new(&mean_wind, options.duration + WIND_MARGIN)?;
+    let mean_field = WindField::new(&mean_wind, span)?;
     let mean_plant = Plant::new(params.clone(), &mean_field);
     let mut plant = Plant::new(params, &wind);
     let (x0, hover) = if options.case == Case::Hover {
@@ -79,7 +80,10 @@ pub fn simulate(config: &SystemConfig, options: &SimOptions) -> Result<SimResult
     let setup_time = start.elapsed().as_secs_f64();
 
     let start = Instant::now();
-    let n = options.control_samples();
+    // Samples k < n_w are the warm-up; the record's time is t = k dt − warmup.
+    let n_w = options.warmup_samples();
+    let warmup = n_w as f64 / options.control_rate;
+    let n = n_w + options.control_samples();
     let decimation = options.decimation();
     let dt = 1.0 / options.control_rate;
     let npos = 3 * lay.points();
@@ -89,23 +93,17 @@ pub fn simulate(config: &SystemConfig, options: &SimOptions) -> Result<SimResult
         |t: f64, y: &crate::model::PlantOutputs| wind.velocity(&y.kite_position, t).norm();
     for k in 0..n {
         let t = k as f64 * dt;
-        let inputs = control.update(t, &sense(&plant, t, integrator.x()));
+        let inputs = control.update(t - warmup, &sense(&plant, t, integrator.x()));
         let steering = inputs.steering;
         plant.inputs.winch = inputs.winch;
         plant.inputs.kite.steering = steering;
         plant.inputs.thrust = inputs.thrust;
-        if k == 0 {
+        if k == n_w {
             // The first sample, with the inputs of the first control interval.
-            let y = plant.outputs(0.0, &x0);
-            let w = kite_wind(0.0, &y);
-            record.push(
-                0.0,
-                &x0[..npos],
-                &y,
-                w,
-                steering,
-                control.heading_reference(),
-            );
+            let x = integrator.x();
+            let y = plant.outputs(t, x);
+            let w = kite_wind(t, &y);
+            record.push(0.0, &x[..npos], &y, w, steering, control.heading_reference());
         }
         integrator.inputs_changed();
         let t_next = (k + 1) as f64 * dt;
@@ -115,24 +113,18 @@ pub fn simulate(config: &SystemConfig, options: &SimOptions) -> Result<SimResult
             && hit.index == KITE_TOUCHDOWN
         {
             return Err(Error::Simulation {
-                t: hit.t,
+                t: hit.t - warmup,
                 reason: "the kite touched the ground (event located on the dense output)".into(),
             });
         }
-        check_state(t_now, x, &plant)?;
+        check_state(t_now - warmup, x, &plant)?;
         // The only other terminal event: the minimal tether length ends the run.
         let finished = matches!(stop, Stop::Event(hit) if hit.index == MIN_TETHER_LENGTH);
-        if finished || (k + 1) % decimation == 0 {
+        if k >= n_w && (finished || (k + 1 - n_w) % decimation == 0) {
             let y = plant.outputs(t_now, x);
             let w = kite_wind(t_now, &y);
-            record.push(
-                t_now,
-                &x[..npos],
-                &y,
-                w,
-                steering,
-                control.heading_reference(),
-            );
+            let r = control.heading_reference();
+            record.push(t_now - warmup, &x[..npos], &y, w, steering, r);
         }
         if finished {
             break;
@@ -150,7 +142,7 @@ pub fn simulate(config: &SystemConfig, options: &SimOptions) -> Result<SimResult
         events: events
             .log
             .iter()
-            .map(|hit| (events.list()[hit.index].name.clone(), hit.t))
+            .map(|hit| (events.list()[hit.index].name.clone(), hit.t - warmup))
             .collect(),
     })
 }

@@ -120,6 +120,43 @@ fn same_seed_same_bits_other_seed_other_run() {
 }
 
 #[test]
+fn a_run_after_a_warm_up_is_the_tail_of_a_longer_run() {
+    // Parked in turbulence: 10 s of warm-up and 20 s of record are the last 20 s of a 30 s
+    // run without warm-up, bit for bit (same field: both are generated for 31 s from the
+    // same seed; same inputs, integrator and controller state), the time shifted by 10 s.
+    let cfg = SystemConfig::default();
+    let long = SimOptions {
+        duration: 30.0,
+        ..SimOptions::default()
+    };
+    let warm = SimOptions {
+        duration: 20.0,
+        warmup: 10.0,
+        ..SimOptions::default()
+    };
+    let (a, b) = (
+        simulate(&cfg, &long).unwrap().record,
+        simulate(&cfg, &warm).unwrap().record,
+    );
+    let skip = 200; // 10 s at 20 Hz
+    assert_eq!(b.len(), a.len() - skip);
+    for (ta, tb) in a.t[skip..].iter().zip(&b.t) {
+        assert!((ta - 10.0 - tb).abs() < 1e-9, "{ta} {tb}");
+    }
+    let pts = a.positions.len() / a.len();
+    assert_eq!(a.positions[skip * pts..], b.positions[..]);
+    assert_eq!(a.elevation[skip..], b.elevation[..]);
+    // The steering column holds the input of the interval ending at a sample, except at the
+    // first sample, which shows the first interval's input (in both runs).
+    assert_eq!(a.steering[skip + 1..], b.steering[1..]);
+    let bad = SimOptions {
+        warmup: -1.0,
+        ..SimOptions::default()
+    };
+    assert!(matches!(simulate(&cfg, &bad), Err(Error::Config { field, .. }) if field == "warmup"));
+}
+
+#[test]
 fn bad_inputs_are_config_errors() {
     let cfg = steady(8.0);
     let field = |o: SimOptions, c: &SystemConfig| match simulate(c, &o) {

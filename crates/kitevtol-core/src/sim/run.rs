@@ -103,7 +103,14 @@ pub fn simulate(config: &SystemConfig, options: &SimOptions) -> Result<SimResult
             let x = integrator.x();
             let y = plant.outputs(t, x);
             let w = kite_wind(t, &y);
-            record.push(0.0, &x[..npos], &y, w, steering, control.heading_reference());
+            record.push(
+                0.0,
+                &x[..npos],
+                &y,
+                w,
+                steering,
+                control.heading_reference(),
+            );
         }
         integrator.inputs_changed();
         let t_next = (k + 1) as f64 * dt;

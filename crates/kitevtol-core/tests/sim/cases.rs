@@ -374,7 +374,12 @@ fn hovering_drone_holds_the_kite_in_wind_with_the_tether_free_of_the_ground() {
     };
     let (drone, top) = (index("drone"), index("top"));
     // At the start every tether particle is above the ground.
-    for j in 0..r.point_names.iter().filter(|p| p.starts_with("tether")).count() {
+    for j in 0..r
+        .point_names
+        .iter()
+        .filter(|p| p.starts_with("tether"))
+        .count()
+    {
         assert!(at(0, j)[2] > 0.0, "particle {j} at {:?}", at(0, j));
     }
     let n = rec.len();

@@ -12,7 +12,7 @@ reel-out at 1 m/s, u_s = 0, rtol = atol = 1e-3 (our default tolerances), over a 
 as a 20 Hz zero-order-hold loop; compared with kitevtol's reel-out run in the same uniform
 wind (no turbulence: the NumPy RHS has only uniform wind) at 20 Hz control.
 
-    RAYON_NUM_THREADS=1 python benches/realtime.py
+    RAYON_NUM_THREADS=1 python benches/realtime.py [--work-precision]
 """
 
 from __future__ import annotations
@@ -48,10 +48,31 @@ def line(label: str, r: kitevtol.SimulationResult) -> str:
     )
 
 
+def work_precision(repeat: int, common: dict) -> None:
+    """Real-time factor against accuracy: runs (a) and (b) at 20 Hz control for several
+    rtol = atol, each compared with a reference at 1e-8 (same case, seed and control loop):
+    the largest differences over the 100 s of elevation, tangential heading and pitch [°],
+    winch force [% of its mean] and any particle position [m]."""
+    print("work-precision (20 Hz control; errors: max over the run against rtol = atol = 1e-8)")
+    for label, case in (("(a) parked", dict(case="parked")), ("(b) reel-out", dict(case="reel_out", reel_speed=1.0))):
+        ref = kitevtol.simulate(control_rate=20.0, integrator=dict(rtol=1e-8, atol=1e-8), **case, **common)
+        for tol in (3e-4, 1e-3, 3e-3, 1e-2):
+            r = best(repeat, control_rate=20.0, integrator=dict(rtol=tol, atol=tol), **case, **common)
+            deg = {k: np.degrees(np.max(np.abs(getattr(r, k) - getattr(ref, k)))) for k in ("elevation", "heading", "pitch")}
+            force = 100.0 * np.max(np.abs(r.winch_force - ref.winch_force)) / np.mean(ref.winch_force)
+            pos = np.max(np.abs(r.positions - ref.positions))
+            print(
+                f"{label:<13} tol {tol:6.0e}  RTF {r.metadata['real_time_factor']:6.0f}x  steps {r.metadata['accepted_steps']:5d}  "
+                f"elevation {deg['elevation']:.1e}°  heading {deg['heading']:.1e}°  pitch {deg['pitch']:.1e}°  "
+                f"force {force:.2f} %  position {pos:.1e} m"
+            )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--scipy-span", type=float, default=2.0)
+    ap.add_argument("--work-precision", action="store_true", help="also print real-time factor against accuracy for four tolerances")
     args = ap.parse_args()
     common = dict(duration=100.0, segments=6, output_rate=20.0)
     print(f"RAYON_NUM_THREADS={os.environ['RAYON_NUM_THREADS']}, 6 segments, 100 s, 20 Hz output, wind: default (shear + turbulence, W20 = 8 m/s)")
@@ -95,6 +116,8 @@ def main() -> None:
     )
     grown = (x[-2] - x0[-2]) * ref.r
     print(f"check: SciPy final reel speed {x[-1] * ref.r:.4f} m/s, length grown {grown:.3f} m; kitevtol after {span:g} s: {ours.tether_length[int(span * 20)] - 100.0:.3f} m")
+    if args.work_precision:
+        work_precision(args.repeat, common)
 
 
 if __name__ == "__main__":

@@ -168,6 +168,11 @@ def test_hover_start_in_wind_hangs_the_tether_free_of_the_ground() -> None:
     tether = [i for i, name in enumerate(r.point_names) if name.startswith("tether")]
     assert (r.positions[0, tether, 2] > 0.0).all()
     assert r.metadata["events"][0][0] == "link taut"
+    assert r.metadata["tether_length"] == pytest.approx(36.81, abs=0.01)
+    # A low hover: the lift-off length (6.1 m) is below the default minimal length (10 m),
+    # which only a reel-out checks.
+    low = kitevtol.simulate("hover", duration=0.5, w20=0.0, turbulence=False, hover_height=5.0)
+    assert low.tether_length[0] < 10.0
 
 
 def test_warm_up_holds_the_winch_and_the_record_starts_after_it() -> None:
@@ -176,15 +181,23 @@ def test_warm_up_holds_the_winch_and_the_record_starts_after_it() -> None:
     # run without warm-up (5 s at 1 m/s after the 0.25 s ramp at 4 m/s²: 4.870 m; agreement to
     # 1e-6 m, far above the 7e-14 m measured). The Rust test checks a turbulent record against
     # the tail of a longer run bit for bit.
-    kw = dict(duration=5.0, w20=10.0, turbulence=False, reel_speed=1.0)
-    r = kitevtol.simulate("reel_out", warmup=5.0, **kw)
-    cold = kitevtol.simulate("reel_out", **kw)
-    assert r.t[0] == 0.0 and r.t[-1] == pytest.approx(5.0, abs=1e-9)
-    assert r.tether_length[0] == pytest.approx(100.0, abs=1e-6)
-    assert r.tether_length[-1] == pytest.approx(cold.tether_length[-1], abs=1e-6)
-    with pytest.raises(kitevtol.ConfigError) as info:
-        kitevtol.simulate("parked", warmup=-1.0)
-    assert info.value.field == "warmup"
+    # At 30 Hz a warm-up of 3.7 s (111 periods) must start the reel-out at the first
+    # recorded sample too (the case's clock comes from the sample index, not t − warmup,
+    # which rounds to −4e-16 there; a start one period late is 0.033 m short). There the
+    # step histories differ from the cold run's, so the lengths agree to the integrator's
+    # tolerance only (2.2e-4 m measured): 1e-3 m.
+    for rate, warmup, tol in ((20.0, 5.0, 1e-6), (30.0, 3.7, 1e-3)):
+        kw = dict(duration=5.0, w20=10.0, turbulence=False, reel_speed=1.0, control_rate=rate, output_rate=rate)
+        r = kitevtol.simulate("reel_out", warmup=warmup, **kw)
+        cold = kitevtol.simulate("reel_out", **kw)
+        assert r.t[0] == 0.0 and r.t[-1] == pytest.approx(5.0, abs=1e-9)
+        assert r.tether_length[0] == pytest.approx(100.0, abs=1e-6)
+        assert r.tether_length[-1] == pytest.approx(cold.tether_length[-1], abs=tol)
+        assert r.metadata["warmup"] == pytest.approx(warmup, abs=1e-12)
+    for bad in (-1.0, 0.01):  # negative; not a whole number of 1/20 s periods
+        with pytest.raises(kitevtol.ConfigError) as info:
+            kitevtol.simulate("parked", warmup=bad)
+        assert info.value.field == "warmup"
 
 
 def test_reel_in_ends_at_the_minimal_tether_length_event() -> None:
@@ -196,7 +209,7 @@ def test_reel_in_ends_at_the_minimal_tether_length_event() -> None:
     assert r.t[-1] == pytest.approx(10.125, abs=0.1)
     assert r.metadata["events"] == [("minimal tether length", r.t[-1])]
     with pytest.raises(kitevtol.ConfigError) as info:
-        kitevtol.simulate("parked", min_tether_length=150.0)
+        kitevtol.simulate("reel_out", min_tether_length=150.0)  # only a reel-out changes the length
     assert info.value.field == "min_tether_length"
 
 

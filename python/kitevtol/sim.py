@@ -90,7 +90,8 @@ class SimulationResult:
         return self.positions[:, self.point_names.index(name), :]
 
     def summary(self) -> dict[str, float | str]:
-        """Final values (radians, SI), the case name and the speed of the run."""
+        """Final values (radians, SI), the case name and the speed of the run (wall time and
+        real-time factor include the warm-up, ``duration`` is the recorded span)."""
         return {
             "case": self.case,
             "duration": float(self.t[-1]),
@@ -103,6 +104,7 @@ class SimulationResult:
             "reel_speed": float(self.reel_speed[-1]),
             "wall_time": float(self.metadata["wall_time"]),
             "real_time_factor": float(self.metadata["real_time_factor"]),
+            "warmup": float(self.metadata["warmup"]),
         }
 
 

@@ -53,6 +53,8 @@ pub fn simulate<'py>(
     meta.set_item("accepted_steps", s.accepted)?;
     meta.set_item("rejected_steps", s.rejected)?;
     meta.set_item("events", result.events.clone())?;
+    meta.set_item("tether_length", result.tether_length)?;
+    meta.set_item("warmup", result.warmup)?;
     out.set_item("metadata", meta)?;
     Ok(out)
 }

@@ -122,6 +122,12 @@ impl DenseLu {
         true
     }
 
+    /// Rows swapped by the last factorisation.
+    #[cfg(test)]
+    pub(crate) fn swaps(&self) -> usize {
+        (0..self.n).filter(|&k| self.piv[k] != k).count()
+    }
+
     /// Solves A x = b in place (`b` becomes x), with the factors from [`factor`](Self::factor).
     pub fn solve(&self, b: &mut [f64]) {
         let n = self.n;
@@ -226,15 +232,18 @@ mod tests {
                 x_ref[i]
             );
         }
-        (0..n).filter(|&k| lu.piv[k] != k).count()
+        lu.swaps()
     }
 
     /// A weak diagonal (0.3, against off-diagonal entries up to 5) makes threshold pivoting
-    /// swap rows; a dominant one (41 > the 8 off-diagonal entries of a row or column, at
-    /// most 5 each) keeps every diagonal pivot and with it the band.
+    /// swap rows; a dominant one (41, more than the sum of the 6 band and 2 border entries of
+    /// each band row, at most 5 each) keeps every diagonal pivot and with it the band. At
+    /// diagonal 2 threshold pivoting swaps 3 rows where partial pivoting swaps 17 (SciPy's
+    /// `lu_factor` on the same matrix; 16 and 0 at 0.3 and 41).
     #[test]
     fn banded_with_border_solves_like_nalgebra() {
         assert!(banded_case(0.3) > 0, "pivoting exercised");
         assert_eq!(banded_case(41.0), 0);
+        assert_eq!(banded_case(2.0), 3);
     }
 }

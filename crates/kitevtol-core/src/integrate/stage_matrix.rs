@@ -105,6 +105,31 @@ impl StageMatrix {
 mod tests {
     use super::*;
 
+    /// The plant's stage matrix at the parked state (6 segments, uniform 10 m/s, h = 0.02 s
+    /// and 0.002 s) keeps every diagonal pivot under threshold pivoting: its band survives.
+    /// (Partial pivoting swapped 13 of its 35 rows before.)
+    #[test]
+    fn parked_plant_stage_matrix_needs_no_row_swaps() {
+        use crate::integrate::OdeSystem;
+        let cfg = crate::SystemConfig::default();
+        let options = crate::model::PlantOptions::default();
+        let params = crate::model::PlantParams::new(&cfg, 6, options).unwrap();
+        let wind = crate::wind::UniformWind(nalgebra::Vector3::new(10.0, 0.0, 0.0));
+        let plant = crate::model::Plant::new(params, wind);
+        let x = crate::model::parked_state(&plant, 100.0).unwrap().state;
+        let n = plant.dim();
+        let mut fx = vec![0.0; n];
+        plant.rhs(0.0, &x, &mut fx);
+        let (mut jac, mut scratch) = (vec![0.0; n * n], vec![0.0; 2 * n]);
+        plant.jacobian(0.0, &x, &fx, &mut jac, &mut scratch);
+        let mut st = StageMatrix::new(n, plant.second_order_dim());
+        for h in [0.02, 0.002] {
+            let d = 1.0 / (crate::integrate::tableau::ROS34PW2.gamma * h);
+            assert!(st.factor(&jac, d, h));
+            assert_eq!(st.lu.swaps(), 0, "h = {h}");
+        }
+    }
+
     /// A mechanical W = [[0, I], [A, B]] (n = 6, n_q = 3): the reduced solve equals the full one
     /// to 1e-12 (the matrix is well conditioned; this is rounding).
     #[test]

@@ -107,13 +107,17 @@ impl Chain {
 /// the origin (it leaves the origin horizontally): z = a (cosh(d/a) − 1) at the horizontal
 /// distance d, length a sinh(d/a). A tether hanging from a winch on the ground to `top`
 /// lies partly on the ground when it is longer (the mooring-line catenary); a vertical `top`
-/// gives its height.
+/// gives its height, a `top` on the ground its distance. NaN for a non-finite `top` or one
+/// below the ground (no such catenary).
 pub fn lift_off_length(top: &Vector3<f64>) -> f64 {
-    let (d, h) = (top.x.hypot(top.y), top.z.max(0.0));
+    let (d, h) = (top.x.hypot(top.y), top.z);
+    if !(d.is_finite() && h >= 0.0 && h.is_finite()) {
+        return f64::NAN;
+    }
     if d <= 1e-12 * h.max(1.0) {
         return h;
     }
-    if h <= 0.0 {
+    if h == 0.0 {
         return d;
     }
     // a (cosh(d/a) − 1) falls from ∞ to 0 as a grows: bisection on ln a.
@@ -143,6 +147,9 @@ mod tests {
         assert!((l - 10.0 * 1f64.sinh()).abs() < 1e-9, "{l}");
         assert_eq!(lift_off_length(&Vector3::new(0.0, 0.0, 30.0)), 30.0);
         assert_eq!(lift_off_length(&Vector3::new(12.0, 0.0, 0.0)), 12.0);
+        assert!(lift_off_length(&Vector3::new(12.0, 0.0, -1.0)).is_nan());
+        assert!(lift_off_length(&Vector3::new(12.0, 0.0, f64::NAN)).is_nan());
+        assert!(lift_off_length(&Vector3::new(f64::INFINITY, 0.0, 3.0)).is_nan());
     }
 
     #[test]

@@ -27,6 +27,10 @@ use crate::control::HeadingParams;
 use crate::error::{Error, Result, check_positive, check_range};
 use crate::integrate::IntegratorOptions;
 
+/// Largest `hover_height` [m] without a `tether_length` (its lift-off length stays below the
+/// 5000 m limit: 1.23 × the height).
+pub const MAX_HOVER_HEIGHT: f64 = 4000.0;
+
 /// Initial tether length of every case but hover when none is given [m].
 pub const DEFAULT_TETHER_LENGTH: f64 = 100.0;
 
@@ -51,8 +55,9 @@ pub struct SimOptions {
     /// Simulated time [s], in (0, 3600] (bounded so a run from Python ends in reasonable
     /// wall time: the GIL is released and Ctrl-C is seen when the run returns).
     pub duration: f64,
-    /// Warm-up before the recorded run [s], in [0, 600] (default 0): the system flies this
-    /// long first, winch held and controllers on, in the same wind field, and the record
+    /// Warm-up before the recorded run [s], in [0, 600] and a whole number of control periods
+    /// (default 0): the system flies this long first, winch held and controllers on, in the
+    /// same wind field, and the record
     /// starts after it (its time 0 is the end of the warm-up). In turbulence the start in the
     /// mean wind's equilibrium is then forgotten (a frozen gust field has in general no
     /// parked equilibrium: the kite would need steering to stand still).
@@ -72,8 +77,8 @@ pub struct SimOptions {
     pub tether_length: Option<f64>,
     /// Reel-out speed set-point of the reel-out case [m/s], in [−10, 10] (negative: reel-in).
     pub reel_speed: f64,
-    /// Minimal tether length [m], in (0, `tether_length`): a run that reels in stops when the
-    /// tether is this short (the end of a landing; `sim::events`).
+    /// Minimal tether length [m], > 0 and for the reel-out case < `tether_length`: a run that
+    /// reels in stops when the tether is this short (the end of a landing; `sim::events`).
     pub min_tether_length: f64,
     /// Constant steering input u_s of the steering case [-], in [−1, 1].
     pub steering: f64,
@@ -81,7 +86,8 @@ pub struct SimOptions {
     /// applied [s], ≥ 0 (lets the start settle).
     pub steering_delay: f64,
     /// Height of the KCU in the hover case [m], > 0: the KCU starts at elevation 60° (chord
-    /// `hover_height`/sin 60° ≤ 0.95 `tether_length`), the kite hanging below the drone.
+    /// `hover_height`/sin 60° ≤ 0.95 `tether_length`; without a `tether_length`,
+    /// ≤ [`MAX_HOVER_HEIGHT`]), the kite hanging below the drone.
     pub hover_height: f64,
     /// Commanded tangential heading Ψ_t,c of the controlled cases [rad] (0 = zenith).
     pub heading_command: f64,
@@ -126,6 +132,17 @@ impl SimOptions {
     pub fn validate(&self) -> Result<()> {
         check_positive("duration", self.duration, 3600.0)?;
         check_range("warmup", self.warmup, 0.0, 600.0)?;
+        let periods = self.warmup * self.control_rate;
+        if (periods - periods.round()).abs() > 1e-9 * periods.max(1.0) {
+            return Err(Error::config(
+                "warmup",
+                self.warmup,
+                format!(
+                    "a whole number of control periods 1/control_rate = {} s",
+                    1.0 / self.control_rate
+                ),
+            ));
+        }
         check_positive("control_rate", self.control_rate, 1000.0)?;
         check_positive("output_rate", self.output_rate, self.control_rate)?;
         let ratio = self.control_rate / self.output_rate;
@@ -145,9 +162,15 @@ impl SimOptions {
         let tether_length = self.tether_length()?;
         check_positive("tether_length", tether_length, 5000.0)?;
         check_range("reel_speed", self.reel_speed, -10.0, 10.0)?;
+        // Only a reel-out (reel-in) run changes the length; the others hold the winch.
+        let max_min = if self.case == Case::ReelOut {
+            tether_length
+        } else {
+            f64::INFINITY
+        };
         if !(self.min_tether_length.is_finite()
             && self.min_tether_length > 0.0
-            && self.min_tether_length < tether_length)
+            && self.min_tether_length < max_min)
         {
             return Err(Error::config(
                 "min_tether_length",
@@ -180,7 +203,7 @@ impl SimOptions {
         match (self.tether_length, self.case) {
             (Some(l), _) => Ok(l),
             (None, Case::Hover) => {
-                check_positive("hover_height", self.hover_height, 1000.0)?;
+                check_positive("hover_height", self.hover_height, MAX_HOVER_HEIGHT)?;
                 Ok(hover_tether_length(self.hover_height))
             }
             (None, _) => Ok(DEFAULT_TETHER_LENGTH),

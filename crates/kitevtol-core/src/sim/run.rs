@@ -38,6 +38,11 @@ pub struct SimResult {
     pub setup_time: f64,
     /// Simulated time (warm-up included) / `wall_time` [-].
     pub real_time_factor: f64,
+    /// Initial tether length [m] (the given one or the case's default).
+    pub tether_length: f64,
+    /// Warm-up flown before the record [s]; the record's t = 0 is its end. The integrator
+    /// counters, `wall_time` and `real_time_factor` include it.
+    pub warmup: f64,
     /// The events that happened, by name, with their times [s] (`sim::events`).
     pub events: Vec<(String, f64)>,
 }
@@ -87,13 +92,15 @@ pub fn simulate(config: &SystemConfig, options: &SimOptions) -> Result<SimResult
     let decimation = options.decimation();
     let dt = 1.0 / options.control_rate;
     let npos = 3 * lay.points();
-    let mut record = Record::with_capacity(n / decimation + 1, lay.points());
+    let mut record = Record::with_capacity((n - n_w) / decimation + 1, lay.points());
     let mut control = CaseControl::new(options, &sense(&plant, 0.0, &x0), hover)?;
     let kite_wind =
         |t: f64, y: &crate::model::PlantOutputs| wind.velocity(&y.kite_position, t).norm();
     for k in 0..n {
         let t = k as f64 * dt;
-        let inputs = control.update(t - warmup, &sense(&plant, t, integrator.x()));
+        // The case's clock from the sample index (exactly 0 at the first recorded sample).
+        let t_case = (k as f64 - n_w as f64) * dt;
+        let inputs = control.update(t_case, &sense(&plant, t, integrator.x()));
         let steering = inputs.steering;
         plant.inputs.winch = inputs.winch;
         plant.inputs.kite.steering = steering;
@@ -114,7 +121,15 @@ pub fn simulate(config: &SystemConfig, options: &SimOptions) -> Result<SimResult
         }
         integrator.inputs_changed();
         let t_next = (k + 1) as f64 * dt;
-        let stop = integrator.advance_to(&plant, t_next, &mut events)?;
+        let stop = integrator
+            .advance_to(&plant, t_next, &mut events)
+            .map_err(|e| match e {
+                Error::Simulation { t, reason } => Error::Simulation {
+                    t: t - warmup,
+                    reason,
+                },
+                other => other,
+            })?;
         let (t_now, x) = (integrator.t(), integrator.x());
         if let Stop::Event(hit) = stop
             && hit.index == KITE_TOUCHDOWN
@@ -139,6 +154,8 @@ pub fn simulate(config: &SystemConfig, options: &SimOptions) -> Result<SimResult
     }
     let wall_time = start.elapsed().as_secs_f64();
     Ok(SimResult {
+        tether_length: options.tether_length()?,
+        warmup,
         record,
         point_names: (0..lay.points()).map(|i| lay.point_name(i)).collect(),
         segments,

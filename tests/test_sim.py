@@ -102,6 +102,12 @@ def test_cli_json_keys_present_and_finite() -> None:
     # 3 s of reel-out minus the ramp (1 m/s reached after 0.25 s at 4 m/s²).
     assert 2.8 < data["tether_length"] - 100.0 < 3.0
     assert 0.9 < data["elevation"] < 1.45 and data["winch_force"] > 0
+    # --warmup: 1 s flown with the winch held first; the record is still 3 s of reel-out.
+    out = CliRunner().invoke(cli, ["simulate", "reel-out", "--duration", "3", "--warmup", "1", "--w20", "9", "--seed", "1", "--json"])
+    assert out.exit_code == 0, out.output
+    warm = json.loads(out.output)
+    assert warm["warmup"] == 1.0 and warm["duration"] == pytest.approx(3.0, abs=1e-9)
+    assert 2.8 < warm["tether_length"] - 100.0 < 3.0
 
 
 def test_simulation_figure_draws_the_recorded_path() -> None:

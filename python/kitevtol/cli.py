@@ -112,7 +112,7 @@ def simulate_cmd(case: str, duration: float, warmup: float, w20: float | None, s
         click.echo(json.dumps(summary, indent=2))
         return
     deg = {"elevation", "pitch", "heading"}
-    units = {"wind_speed_at_kite": "m/s", "winch_force": "N", "tether_length": "m", "reel_speed": "m/s", "wall_time": "s", "duration": "s"}
+    units = {"wind_speed_at_kite": "m/s", "winch_force": "N", "tether_length": "m", "reel_speed": "m/s", "wall_time": "s", "duration": "s", "warmup": "s"}
     for key, value in summary.items():
         if key in deg:
             click.echo(f"{key:>20}: {math.degrees(value):10.3f} deg")

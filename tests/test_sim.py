@@ -156,9 +156,9 @@ def test_any_input_gives_an_error_or_finite_arrays(case: str, w20: float, tether
 def test_hover_drone_carries_the_kite_in_calm_air() -> None:
     r = kitevtol.simulate("hover", duration=20.0, config=steady(0.0), tether_length=100.0, hover_height=30.0)
     drone = r.point("drone")
-    # Position hold: within 0.3 m of the start after 20 s (measured 0.16 m; the hanging kite
-    # still swings, Rust test: 0.09 m at 30 s).
-    assert np.linalg.norm(drone[-1] - drone[0]) < 0.3
+    # The start is the static hanging state and the hold's feed-forward its thrust: the
+    # drone stays within 1e-6 m of its start (measured 6.6e-10 m over 30 s in the Rust test).
+    assert np.linalg.norm(drone - drone[0], axis=1).max() < 1e-6
     cfg = r.metadata["config"]
     kite_weight = (cfg.kite.mass + cfg.kite.kcu_mass) * cfg.environment.gravity
     # The link carries the kite and KCU (143.3 N) plus a little of the hanging tether.
@@ -173,7 +173,8 @@ def test_hover_start_in_wind_hangs_the_tether_free_of_the_ground() -> None:
     assert r.tether_length[0] == pytest.approx(36.81, abs=0.01)
     tether = [i for i, name in enumerate(r.point_names) if name.startswith("tether")]
     assert (r.positions[0, tether, 2] > 0.0).all()
-    assert r.metadata["events"][0][0] == "link taut"
+    # The kite starts hanging at rest on the taut link (no taut/slack crossing is logged).
+    assert r.link_force[0] > 0.0 and r.metadata["events"] == []
     assert r.metadata["tether_length"] == pytest.approx(36.81, abs=0.01)
     # A low hover: the lift-off length (6.1 m) is below the default minimal length (10 m),
     # which only a reel-out checks.

@@ -8,10 +8,10 @@ x downwind, z up) and metadata. Cases:
 * ``"reel_out"`` (or ``"reel-out"``): winch speed set-point ``reel_speed``, heading control;
 * ``"steering"``: heading control for ``steering_delay`` seconds, then constant ``steering``
   u_s, open loop (to identify c1 of the turn-rate law, :func:`identify_c1`);
-* ``"hover"``: the drone holds its position (PID with gravity and load feed-forward) with
-  the kite hanging on the link below it, the KCU starting at ``hover_height`` and elevation
-  60°, the tether hanging from the held winch in the mean wind (start: the plant's mast
-  solver). Without ``tether_length`` the tether has the lift-off length (36.8 m at 30 m): it
+* ``"hover"``: the drone holds its position (PID with the starting thrust as feed-forward)
+  with the kite hanging on the link below it, the KCU starting at ``hover_height`` and
+  elevation 60°, the tether hanging from the held winch: a static start in the mean wind
+  (the plant's mast solver for the tether, then the kite hanging on the link). Without ``tether_length`` the tether has the lift-off length (36.8 m at 30 m): it
   leaves the winch horizontally and hangs free of the ground, in calm air and in wind. A
   longer tether lies partly on the ground; the start then converges in calm air (e.g. 100 m
   at 30 m) but may fail in wind with a ``NoSolutionError``.

@@ -1,7 +1,7 @@
-//! Position hold of the drone (the hover case): PID on the drone position with gravity
-//! compensation of the drone and the feed-forward weight of the load it carries,
-//! F_p = m_D (k_p e − k_d v + k_i ∫e dt) + F_ff ẑ, e = p_ref − p_D.
-//! The integral takes up what the feed-forward misses (the share of the tether weight, drag).
+//! Position hold of the drone (the hover case): PID on the drone position with a feed-forward
+//! thrust F_ff (the thrust that holds the drone at rest at the start: its weight, the link's
+//! pull and its drag), F_p = m_D (k_p e − k_d v + k_i ∫e dt) + F_ff, e = p_ref − p_D.
+//! The integral takes up what the feed-forward misses (changes of the load and the wind).
 //! Thrust limits are the plant's (eq. 14-15); the integral is frozen while the command
 //! exceeds the limit (anti-windup).
 
@@ -19,17 +19,16 @@ pub struct DroneHold {
     reference: Vector3<f64>,
     integral: Vector3<f64>,
     drone_mass: f64,
-    feedforward: f64,
+    feedforward: Vector3<f64>,
     max_thrust: f64,
 }
 
 impl DroneHold {
-    /// Holds `reference` [m]; `drone_mass` [kg], `feedforward` vertical force [N] (drone and
-    /// load weight), `max_thrust` [N].
+    /// Holds `reference` [m]; `drone_mass` [kg], `feedforward` thrust [N] (W), `max_thrust` [N].
     pub fn new(
         reference: Vector3<f64>,
         drone_mass: f64,
-        feedforward: f64,
+        feedforward: Vector3<f64>,
         max_thrust: f64,
     ) -> Result<Self> {
         check_positive("drone_mass", drone_mass, 1e4)?;
@@ -49,7 +48,7 @@ impl DroneHold {
         let (kp, ki, kd) = HOVER_GAINS;
         let e = self.reference - p;
         let mut f = (e * kp - v * kd + self.integral * ki) * self.drone_mass;
-        f.z += self.feedforward;
+        f += self.feedforward;
         if f.norm() <= self.max_thrust {
             self.integral += e * dt;
         }
@@ -68,7 +67,7 @@ mod tests {
     fn holds_a_point_mass_and_integrates_an_unknown_load() {
         let (m, g, dt) = (3.5, 9.81, 0.001);
         let reference = Vector3::new(0.0, 0.0, 30.0);
-        let mut hold = DroneHold::new(reference, m, m * g, 1e3).unwrap();
+        let mut hold = DroneHold::new(reference, m, Vector3::new(0.0, 0.0, m * g), 1e3).unwrap();
         let (mut p, mut v) = (Vector3::new(1.0, 0.0, 29.0), Vector3::zeros());
         for _ in 0..30_000 {
             let f = hold.update(dt, &p, &v);
@@ -79,6 +78,6 @@ mod tests {
         // 30 s against the slowest pole −0.38 1/s: e^-11 of the metre-scale offsets left,
         // bounded here by 1 cm.
         assert!((p - reference).norm() < 0.01, "{p}");
-        assert!(DroneHold::new(reference, -1.0, 0.0, 1.0).is_err());
+        assert!(DroneHold::new(reference, -1.0, Vector3::zeros(), 1.0).is_err());
     }
 }

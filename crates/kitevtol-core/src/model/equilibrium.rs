@@ -114,6 +114,26 @@ pub fn mast_state<W: Wind>(
     Ok((solved, Mast::new(anchors)))
 }
 
+/// The kite hanging on the link from the drone, at rest in the plant's wind: from `x0` (e.g.
+/// a [`mast_state`] with the drone placed above the kite), the tether, KCU and kite points
+/// are solved with the link attached, the drone held where `x0` has it and the winch held.
+/// Returns the state and the thrust [N] (W) that holds the drone at rest there (its weight,
+/// the link's pull and its drag).
+pub fn hanging_state<W: Wind>(plant: &Plant<W>, x0: &[f64]) -> Result<(ParkedState, Vector3<f64>)> {
+    let mut p = plant.clone_without_supports();
+    p.inputs.link_attached = true;
+    p.inputs.winch = super::winch::WinchInput::Speed(0.0);
+    p.inputs.thrust = Vector3::zeros();
+    let lay = p.layout();
+    let solved = solve_in_stages(&mut p, x0.to_vec(), 0..lay.drone())?;
+    let mut dx = vec![0.0; lay.dim()];
+    p.plant
+        .evaluate_impl(&p.inputs, 0.0, &solved.state, &mut dx, true);
+    // Without thrust the drone accelerates with a = F/m_D: the thrust −m_D a holds it.
+    let thrust = -read3(&dx, lay.vel(lay.drone())) * plant.params.drone_mass;
+    Ok((solved, thrust))
+}
+
 impl<W: Wind> Plant<W> {
     /// A copy of the plant without the link and mast (for the static solves).
     fn clone_without_supports(&self) -> PlantRef<'_, W> {

@@ -19,7 +19,7 @@ pub mod tether;
 pub mod winch;
 
 pub use attitude::PlantOutputs;
-pub use equilibrium::{ParkedState, parked_state};
+pub use equilibrium::{ParkedState, hanging_state, parked_state};
 pub use ground::Mast;
 pub use hanging::lift_off_length;
 pub use kite::KiteControls;

@@ -13,7 +13,7 @@ use crate::error::{Error, Result};
 use crate::integrate::{Integrator, Stats, Stop};
 use crate::model::equilibrium::mast_state;
 use crate::model::state::{read3, write3};
-use crate::model::{Plant, PlantOptions, PlantParams, parked_state};
+use crate::model::{Plant, PlantOptions, PlantParams, hanging_state, parked_state};
 use crate::wind::{Wind, WindField};
 use nalgebra::Vector3;
 
@@ -197,10 +197,10 @@ fn check_state<W: Wind>(t: f64, x: &[f64], plant: &Plant<W>) -> Result<()> {
 }
 
 /// The hover case's start: the KCU at `hover_height` and elevation 60°, the tether hanging
-/// to it in equilibrium (the mast solver of the plant, mast then released), the kite at
-/// rest and the drone at rest one link length straight above the kite top B (link just
-/// taut); the position hold keeps the drone there, its feed-forward the weight of drone,
-/// kite and KCU.
+/// to it in equilibrium (the mast solver of the plant), the drone one link length straight
+/// above the kite top B; then the kite, KCU and tether hanging on the link at rest in the
+/// mean wind ([`hanging_state`]), the drone held there. The position hold keeps the drone
+/// there, its feed-forward the thrust that holds it at rest.
 fn hover_start<W: Wind>(plant: &Plant<W>, options: &SimOptions) -> Result<(Vec<f64>, DroneHold)> {
     let h = options.hover_height;
     let kcu = Vector3::new(h / HOVER_ELEVATION.tan(), 0.0, h);
@@ -212,12 +212,7 @@ fn hover_start<W: Wind>(plant: &Plant<W>, options: &SimOptions) -> Result<(Vec<f
     let drone = top + Vector3::new(0.0, 0.0, p.options.link.length);
     write3(&mut x0, lay.pos(lay.drone()), &drone);
     write3(&mut x0, lay.vel(lay.drone()), &Vector3::zeros());
-    let load = p.kcu_mass + p.kite.masses.iter().sum::<f64>();
-    let hold = DroneHold::new(
-        drone,
-        p.drone_mass,
-        (p.drone_mass + load) * p.gravity,
-        p.max_thrust,
-    )?;
-    Ok((x0, hold))
+    let (hanging, thrust) = hanging_state(plant, &x0)?;
+    let hold = DroneHold::new(drone, p.drone_mass, thrust, p.max_thrust)?;
+    Ok((hanging.state, hold))
 }

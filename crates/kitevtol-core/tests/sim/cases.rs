@@ -295,7 +295,8 @@ fn full_steering_crashes_into_a_simulation_error() {
 #[test]
 fn hovering_drone_carries_the_hanging_kite() {
     // Calm air: the drone holds its position with the kite hanging on the link, the slack
-    // tether hanging from the winch (partly on the ground).
+    // tether hanging from the winch (partly on the ground). The start is the static hanging
+    // state (`hanging_state`) and the feed-forward its thrust, so everything stays at rest.
     let cfg = steady(0.0);
     let options = SimOptions {
         case: Case::Hover,
@@ -327,21 +328,19 @@ fn hovering_drone_carries_the_hanging_kite() {
     let drone_weight = params.drone_mass * params.gravity;
     let thrust = rec.thrust[n - 1];
     let link = rec.link_force[n - 1];
-    let worst_late = (n - 100..n).map(drift).fold(0.0f64, f64::max);
+    let worst = (0..n).map(drift).fold(0.0f64, f64::max);
     eprintln!(
-        "hover: drone drift at 10/20/30 s {:.3}/{:.3}/{:.3} m, link force {link:.1} N, thrust {thrust:.1} N, \
+        "hover: drone drift at most {worst:.2e} m, link force {link:.1} N, thrust {thrust:.1} N, \
          drone weight + link {:.1} N, kite + KCU weight {:.1} N",
-        drift(200),
-        drift(400),
-        drift(n - 1),
         drone_weight + link,
         (params.kcu_mass + params.kite.masses.iter().sum::<f64>()) * params.gravity
     );
-    // The position hold keeps the drone within 0.2 m of its start over the last 5 s (the
-    // hanging kite and tether still swing; measured 0.09 m at 30 s).
-    assert!(worst_late < 0.2);
-    // The drone nearly at rest under a vertical link: thrust = weight + link force to 1 %.
-    assert!((thrust - (drone_weight + link)).abs() < 0.01 * thrust);
+    // A static start stays at rest: the drone within 1e-6 m of its start for 30 s (measured
+    // 6.6e-10 m; the integrator's tolerance is 1e-3 on a state whose derivative is ~0).
+    assert!(worst < 1e-6, "{worst}");
+    // The drone at rest under a nearly vertical link (the kite hangs 5 cm off the vertical
+    // through the drone over 5 m): thrust = weight + link force to 0.1 %.
+    assert!((thrust - (drone_weight + link)).abs() < 1e-3 * thrust);
     // The link carries at least the kite and KCU weight (plus part of the hanging tether).
     let kite_weight = (params.kcu_mass + params.kite.masses.iter().sum::<f64>()) * params.gravity;
     assert!(link > kite_weight);
@@ -357,7 +356,7 @@ fn hovering_drone_holds_the_kite_in_wind_with_the_tether_free_of_the_ground() {
     cfg.wind.turbulence = false;
     let options = SimOptions {
         case: Case::Hover,
-        duration: 60.0,
+        duration: 30.0,
         hover_height: 30.0,
         ..SimOptions::default()
     };
@@ -388,22 +387,22 @@ fn hovering_drone_holds_the_kite_in_wind_with_the_tether_free_of_the_ground() {
         let d = at(k, drone);
         ((d[0] - d0[0]).powi(2) + (d[1] - d0[1]).powi(2) + (d[2] - d0[2]).powi(2)).sqrt()
     };
-    let worst_late = (n - 200..n).map(drift).fold(0.0f64, f64::max);
+    let worst = (0..n).map(drift).fold(0.0f64, f64::max);
     let offset = at(n - 1, top)[0] - at(n - 1, drone)[0];
     eprintln!(
-        "hover in 4 m/s: tether {length:.3} m, drone drift over the last 10 s {worst_late:.3} m, \
+        "hover in 4 m/s: tether {length:.3} m, drone drift at most {worst:.2e} m, \
          kite {offset:.2} m downwind of the drone, link {:.1} N",
         rec.link_force[n - 1]
     );
-    // The start is static for the tether only: the kite, at rest under the drone, is caught
-    // by the wind and swings (drone up to 2.5 m off in the first 20 s, measured). The
-    // position hold then takes up the kite's drag: within 0.3 m of the start over the last
-    // 10 s (measured 0.07 m).
-    assert!(worst_late < 0.3, "{worst_late}");
-    // The drag blows the hanging kite downwind of the drone (0.88 m at 60 s), and the link
-    // stays taut.
+    // The start is the static hanging state in this wind and the hold's feed-forward the
+    // thrust that holds the drone there (link pull and drag included): the drone stays
+    // within 1e-6 m of its start (measured 4.9e-8 m; before the hanging solve, with only the
+    // tether static, the kite swung and the drone was 2.5 m off in the first 20 s).
+    assert!(worst < 1e-6, "{worst}");
+    // The drag blows the hanging kite downwind of the drone (0.89 m), and the link stays
+    // taut.
     assert!(offset > 0.2, "{offset}");
-    assert!(rec.link_force[n - 200..].iter().all(|&f| f > 0.0));
+    assert!(rec.link_force.iter().all(|&f| f > 0.0));
 }
 
 #[test]

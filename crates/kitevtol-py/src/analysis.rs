@@ -125,16 +125,18 @@ pub fn landing_reel_speed(
     })
 }
 
-/// The launch/landing decision of section VI for a measured `w20` [m/s] and pitch [rad]:
 /// `(mode, release_altitude, wind_at_release, parking_elevation, path_angle, reel_out_speed,
-/// landing_reel_speed, reason)`.
+/// landing_reel_speed, reason)` of [`launch_decision`].
+type Decision = (&'static str, f64, f64, f64, f64, f64, f64, String);
+
+/// The launch/landing decision of section VI for a measured `w20` [m/s] and pitch [rad].
 #[pyfunction]
 pub fn launch_decision(
     py: Python<'_>,
     config_json: &str,
     w20: f64,
     pitch: f64,
-) -> PyResult<(&'static str, f64, f64, f64, f64, f64, f64, String)> {
+) -> PyResult<Decision> {
     let config = parse(config_json)?;
     detached(py, move || {
         let d = analysis::launch_decision(&config, w20, pitch)?;

@@ -9,12 +9,14 @@ x downwind, z up) and metadata. Cases:
 * ``"steering"``: heading control for ``steering_delay`` seconds, then constant ``steering``
   u_s, open loop (to identify c1 of the turn-rate law, :func:`identify_c1`);
 * ``"hover"``: the drone holds its position (PID with the starting thrust as feed-forward)
-  with the kite hanging on the link below it, the KCU starting at ``hover_height`` and
-  elevation 60°, the tether hanging from the held winch: a static start in the mean wind
-  (the plant's mast solver for the tether, then the kite hanging on the link). Without ``tether_length`` the tether has the lift-off length (36.8 m at 30 m): it
+  with the kite on the link below it, the KCU placed at ``hover_height`` and elevation 60°,
+  the tether hanging from the held winch: a static start in the mean wind (the plant's mast
+  solver for the tether, then the kite at rest on the link; it settles a little lower in calm
+  air, and in wind strong enough to fly it flies on its tether beside the drone). Without ``tether_length`` the tether has the lift-off length (36.8 m at 30 m): it
   leaves the winch horizontally and hangs free of the ground, in calm air and in wind. A
-  longer tether lies partly on the ground; the start then converges in calm air (e.g. 100 m
-  at 30 m) but may fail in wind with a ``NoSolutionError``.
+  longer tether lies partly on the ground; the start then converges in calm air (50 and
+  100 m at 30 m, not 120-200 m) but may fail in wind with a ``NoSolutionError``. A hover that
+  needs more thrust than the drone's T_max is a ``ConfigError`` on ``hover_height``.
 
 The other runs start from the parked equilibrium at ``tether_length`` (default 100 m) in the
 mean wind. ``warmup`` seconds are flown first (winch held, controllers on, same wind field)

@@ -122,7 +122,7 @@ impl DenseLu {
         true
     }
 
-    /// Rows swapped by the last factorisation.
+    /// Elimination steps of the last factorisation that swapped two rows.
     #[cfg(test)]
     pub(crate) fn swaps(&self) -> usize {
         (0..self.n).filter(|&k| self.piv[k] != k).count()
@@ -199,7 +199,7 @@ mod tests {
     /// A banded matrix (bandwidth 3) with two dense border rows and columns, the diagonal
     /// `diag` and off-diagonal entries in [−5, 5]: the skipping factorisation solves it like
     /// nalgebra (1e-12 relative; the matrices are well conditioned, this is rounding), and
-    /// returns how many rows it swapped.
+    /// returns at how many elimination steps it swapped rows.
     fn banded_case(diag: f64) -> usize {
         let (n, border) = (20, 2);
         let m = nalgebra::DMatrix::from_fn(n, n, |i, j| {

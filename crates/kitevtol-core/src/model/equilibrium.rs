@@ -107,18 +107,26 @@ pub fn mast_state<W: Wind>(
         stiffness: params.tether_stiffness / rest,
         weight: params.tether_mass_per_length * rest * params.gravity,
     };
-    for (j, q) in chain.hang(kcu)?.iter().enumerate() {
+    let hanging = chain.hang(kcu).map_err(|e| match e {
+        Error::NoSolution(why) => Error::NoSolution(format!(
+            "{why} for tether_length = {tether_length} m to the KCU at {chord:.2} m (a tether \
+             much longer than that lies on the ground: try a shorter one)"
+        )),
+        other => other,
+    })?;
+    for (j, q) in hanging.iter().enumerate() {
         write3(&mut x0, lay.pos(j), q);
     }
     let solved = solve_in_stages(&mut p, x0, 0..lay.kcu())?;
     Ok((solved, Mast::new(anchors)))
 }
 
-/// The kite hanging on the link from the drone, at rest in the plant's wind: from `x0` (e.g.
-/// a [`mast_state`] with the drone placed above the kite), the tether, KCU and kite points
-/// are solved with the link attached, the drone held where `x0` has it and the winch held.
-/// Returns the state and the thrust [N] (W) that holds the drone at rest there (its weight,
-/// the link's pull and its drag).
+/// The kite on the link from the drone, at rest in the plant's wind (hanging below it, or in
+/// wind strong enough flying on its tether beside it with the link light or slack): from `x0`
+/// (e.g. a [`mast_state`] with the drone placed above the kite), the tether, KCU and kite
+/// points are solved with the link attached, the drone held where `x0` has it and the winch
+/// held. Returns the state and the thrust [N] (W) that holds the drone at rest there (its
+/// weight, the link's pull and its drag).
 pub fn hanging_state<W: Wind>(plant: &Plant<W>, x0: &[f64]) -> Result<(ParkedState, Vector3<f64>)> {
     let mut p = plant.clone_without_supports();
     p.inputs.link_attached = true;
@@ -399,6 +407,40 @@ mod tests {
         // The winch holds the tether (M_c = −r T) and the kite is high in the sky.
         assert!((s.holding_torque + plant.params.drum_radius * o.tether_force).abs() < 1e-9);
         assert!(o.elevation > 0.9 && o.elevation < 1.45, "{}", o.elevation);
+    }
+
+    /// The kite hanging from a drone 5 m above its top in 4 m/s: with the returned thrust
+    /// applied every point is at rest (the solver's 1e-6 N per point: below 2e-5 m/s² for the
+    /// lightest, a 0.06 kg tether particle; the drone's balance is exact up to rounding), and
+    /// the kite hangs above the ground.
+    #[test]
+    fn hanging_state_is_at_rest_with_its_thrust() {
+        let params =
+            PlantParams::new(&SystemConfig::default(), 6, PlantOptions::default()).unwrap();
+        let mut plant = Plant::new(params, UniformWind(Vector3::new(4.0, 0.0, 0.0)));
+        let kcu = Vector3::new(17.32, 0.0, 30.0);
+        let (mast, _) = mast_state(&plant, 36.81, &kcu).unwrap();
+        let mut x0 = mast.state;
+        let lay = plant.layout();
+        let top = read3(&x0, lay.pos(lay.top()));
+        write3(
+            &mut x0,
+            lay.pos(lay.drone()),
+            &(top + Vector3::new(0.0, 0.0, 5.0)),
+        );
+        let (s, thrust) = hanging_state(&plant, &x0).unwrap();
+        plant.inputs.link_attached = true;
+        plant.inputs.thrust = thrust;
+        let mut dx = vec![0.0; lay.dim()];
+        plant.evaluate_with(&plant.inputs, 0.0, &s.state, &mut dx);
+        for i in 0..lay.points() {
+            let a = read3(&dx, lay.vel(i)).norm();
+            let bound = if i == lay.drone() { 1e-9 } else { 2e-5 };
+            assert!(a < bound, "{}: {a:e}", lay.point_name(i));
+        }
+        assert!((lay.kcu()..lay.drone()).all(|i| s.state[lay.pos(i) + 2] > 1.0));
+        // It hangs: the drone carries more than its own weight.
+        assert!(thrust.z > plant.params.drone_mass * plant.params.gravity);
     }
 
     #[test]

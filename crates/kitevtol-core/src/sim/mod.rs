@@ -85,9 +85,10 @@ pub struct SimOptions {
     /// Time the steering case flies with heading control before the constant u_s is
     /// applied [s], ≥ 0 (lets the start settle).
     pub steering_delay: f64,
-    /// Height of the KCU in the hover case [m], > 0: the KCU starts at elevation 60° (chord
-    /// `hover_height`/sin 60° ≤ 0.95 `tether_length`; without a `tether_length`,
-    /// ≤ [`MAX_HOVER_HEIGHT`]), the kite hanging below the drone.
+    /// Height of the KCU in the hover case [m], > 0: the KCU is placed at elevation 60°
+    /// (chord `hover_height`/sin 60° ≤ 0.95 `tether_length`; without a `tether_length`,
+    /// ≤ [`MAX_HOVER_HEIGHT`]) with the drone above the kite, and then settles with the kite
+    /// on the link (a few metres lower or, in wind strong enough to fly, higher).
     pub hover_height: f64,
     /// Commanded tangential heading Ψ_t,c of the controlled cases [rad] (0 = zenith).
     pub heading_command: f64,
@@ -131,6 +132,7 @@ impl SimOptions {
     /// Checks every field; errors name the field.
     pub fn validate(&self) -> Result<()> {
         check_positive("duration", self.duration, 3600.0)?;
+        check_positive("control_rate", self.control_rate, 1000.0)?;
         check_range("warmup", self.warmup, 0.0, 600.0)?;
         let periods = self.warmup * self.control_rate;
         if (periods - periods.round()).abs() > 1e-9 * periods.max(1.0) {
@@ -143,7 +145,6 @@ impl SimOptions {
                 ),
             ));
         }
-        check_positive("control_rate", self.control_rate, 1000.0)?;
         check_positive("output_rate", self.output_rate, self.control_rate)?;
         let ratio = self.control_rate / self.output_rate;
         if (ratio - ratio.round()).abs() > 1e-9 * ratio {
@@ -172,10 +173,15 @@ impl SimOptions {
             && self.min_tether_length > 0.0
             && self.min_tether_length < max_min)
         {
+            let allowed = if self.case == Case::ReelOut {
+                format!("in (0, tether_length = {tether_length})")
+            } else {
+                "> 0".to_string()
+            };
             return Err(Error::config(
                 "min_tether_length",
                 self.min_tether_length,
-                format!("in (0, tether_length = {tether_length})"),
+                allowed,
             ));
         }
         check_range("steering", self.steering, -1.0, 1.0)?;

@@ -196,23 +196,40 @@ fn check_state<W: Wind>(t: f64, x: &[f64], plant: &Plant<W>) -> Result<()> {
     Ok(())
 }
 
-/// The hover case's start: the KCU at `hover_height` and elevation 60°, the tether hanging
-/// to it in equilibrium (the mast solver of the plant), the drone one link length straight
-/// above the kite top B; then the kite, KCU and tether hanging on the link at rest in the
-/// mean wind ([`hanging_state`]), the drone held there. The position hold keeps the drone
-/// there, its feed-forward the thrust that holds it at rest.
+/// The hover case's start: the KCU placed at `hover_height` and elevation 60° with the
+/// tether hanging to it in equilibrium (the mast solver of the plant) and the drone one link
+/// length straight above the kite top B; then the kite, KCU and tether at rest on the link in
+/// the mean wind ([`hanging_state`]), the drone held there. The position hold keeps the
+/// drone there, its feed-forward the thrust that holds it at rest; a start that needs more
+/// than the drone's T_max is an error.
 fn hover_start<W: Wind>(plant: &Plant<W>, options: &SimOptions) -> Result<(Vec<f64>, DroneHold)> {
     let h = options.hover_height;
     let kcu = Vector3::new(h / HOVER_ELEVATION.tan(), 0.0, h);
-    let (state, _mast) = mast_state(plant, options.tether_length()?, &kcu)?;
+    let (state, _) = mast_state(plant, options.tether_length()?, &kcu)?;
     let mut x0 = state.state;
     let lay = plant.layout();
     let p = &plant.params;
     let top = read3(&x0, lay.pos(lay.top()));
     let drone = top + Vector3::new(0.0, 0.0, p.options.link.length);
     write3(&mut x0, lay.pos(lay.drone()), &drone);
-    write3(&mut x0, lay.vel(lay.drone()), &Vector3::zeros());
-    let (hanging, thrust) = hanging_state(plant, &x0)?;
+    let (hanging, thrust) = hanging_state(plant, &x0).map_err(|e| match e {
+        Error::NoSolution(why) => Error::NoSolution(format!(
+            "hover start at hover_height = {h} m: the kite found no rest on the link ({why})"
+        )),
+        other => other,
+    })?;
+    if thrust.norm() > p.max_thrust {
+        return Err(Error::config(
+            "hover_height",
+            h,
+            format!(
+                "a hover the drone can hold in this wind: it needs {:.1} N of thrust, \
+                 T_max = {:.1} N (a lower hover, a shorter tether or less wind)",
+                thrust.norm(),
+                p.max_thrust
+            ),
+        ));
+    }
     let hold = DroneHold::new(drone, p.drone_mass, thrust, p.max_thrust)?;
     Ok((hanging.state, hold))
 }

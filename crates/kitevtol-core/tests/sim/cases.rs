@@ -338,9 +338,9 @@ fn hovering_drone_carries_the_hanging_kite() {
     // A static start stays at rest: the drone within 1e-6 m of its start for 30 s (measured
     // 6.6e-10 m; the integrator's tolerance is 1e-3 on a state whose derivative is ~0).
     assert!(worst < 1e-6, "{worst}");
-    // The drone at rest under a nearly vertical link (the kite hangs 5 cm off the vertical
-    // through the drone over 5 m): thrust = weight + link force to 0.1 %.
-    assert!((thrust - (drone_weight + link)).abs() < 1e-3 * thrust);
+    // The drone at rest under a vertical link (B 2e-10 m off the drone's vertical in calm
+    // air): thrust = weight + link force to 1e-9 relative (rounding of the static solve).
+    assert!((thrust - (drone_weight + link)).abs() < 1e-9 * thrust);
     // The link carries at least the kite and KCU weight (plus part of the hanging tether).
     let kite_weight = (params.kcu_mass + params.kite.masses.iter().sum::<f64>()) * params.gravity;
     assert!(link > kite_weight);
@@ -403,6 +403,22 @@ fn hovering_drone_holds_the_kite_in_wind_with_the_tether_free_of_the_ground() {
     // taut.
     assert!(offset > 0.2, "{offset}");
     assert!(rec.link_force.iter().all(|&f| f > 0.0));
+}
+
+#[test]
+fn a_hover_the_drone_cannot_hold_is_a_config_error() {
+    // KCU 500 m up in calm air: drone, kite, KCU and 614 m of tether need 232.8 N, more than
+    // the drone's T_max = 229.2 N.
+    let options = SimOptions {
+        case: Case::Hover,
+        duration: 1.0,
+        hover_height: 500.0,
+        ..SimOptions::default()
+    };
+    match simulate(&steady(0.0), &options) {
+        Err(Error::Config { field, .. }) => assert_eq!(field, "hover_height"),
+        other => panic!("expected a config error, got {other:?}"),
+    }
 }
 
 #[test]

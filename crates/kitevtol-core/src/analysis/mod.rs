@@ -5,7 +5,7 @@ pub mod equilibrium;
 pub mod maps;
 pub mod min_wind;
 pub mod point_kite;
-mod roots;
+pub(crate) mod roots;
 pub mod sizing;
 
 pub use decision::{LaunchDecision, LaunchMode, landing_reel_speed, launch_decision};

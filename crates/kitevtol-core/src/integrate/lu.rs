@@ -169,16 +169,15 @@ impl DenseLu {
 mod tests {
     use super::*;
 
-    /// Checked against nalgebra's LU on a pivoting-heavy matrix: residual ‖A x − b‖∞ < 1e-12
-    /// (condition number of this matrix is ~1e2, so 1e-12 is ~1e4 ulps of margin).
-    #[test]
-    fn solves_like_nalgebra() {
-        let n = 7;
-        let m = nalgebra::DMatrix::from_fn(n, n, |i, j| {
-            ((i * 7 + j * 3) % 11) as f64 - 5.0 + if i == (j + 2) % n { 9.0 } else { 0.0 }
-        });
+    /// Factors `m` with `border` dense rows and solves m x = b for b_i = i − 2.5; returns the
+    /// factorisation, x and nalgebra's solution.
+    fn solve_both(
+        m: &nalgebra::DMatrix<f64>,
+        border: usize,
+    ) -> (DenseLu, Vec<f64>, nalgebra::DVector<f64>) {
+        let n = m.nrows();
         let b = nalgebra::DVector::from_fn(n, |i, _| i as f64 - 2.5);
-        let mut lu = DenseLu::with_border(n, 0);
+        let mut lu = DenseLu::with_border(n, border);
         for i in 0..n {
             for j in 0..n {
                 lu.matrix_mut()[j * n + i] = m[(i, j)];
@@ -188,6 +187,18 @@ mod tests {
         let mut x: Vec<f64> = b.iter().copied().collect();
         lu.solve(&mut x);
         let x_ref = m.clone().lu().solve(&b).unwrap();
+        (lu, x, x_ref)
+    }
+
+    /// Checked against nalgebra's LU on a pivoting-heavy matrix: residual ‖A x − b‖∞ < 1e-12
+    /// (condition number of this matrix is ~1e2, so 1e-12 is ~1e4 ulps of margin).
+    #[test]
+    fn solves_like_nalgebra() {
+        let n = 7;
+        let m = nalgebra::DMatrix::from_fn(n, n, |i, j| {
+            ((i * 7 + j * 3) % 11) as f64 - 5.0 + if i == (j + 2) % n { 9.0 } else { 0.0 }
+        });
+        let (_, x, x_ref) = solve_both(&m, 0);
         for i in 0..n {
             assert!((x[i] - x_ref[i]).abs() < 1e-12);
         }
@@ -212,17 +223,7 @@ mod tests {
                 0.0
             }
         });
-        let b = nalgebra::DVector::from_fn(n, |i, _| i as f64 - 2.5);
-        let mut lu = DenseLu::with_border(n, border);
-        for i in 0..n {
-            for j in 0..n {
-                lu.matrix_mut()[j * n + i] = m[(i, j)];
-            }
-        }
-        assert!(lu.factor());
-        let mut x: Vec<f64> = b.iter().copied().collect();
-        lu.solve(&mut x);
-        let x_ref = m.clone().lu().solve(&b).unwrap();
+        let (lu, x, x_ref) = solve_both(&m, border);
         let scale = x_ref.amax();
         for i in 0..n {
             assert!(

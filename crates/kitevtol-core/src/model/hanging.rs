@@ -5,6 +5,7 @@
 //! first S comes from the inextensible continuous catenary. Air drag is left out (it is a
 //! first guess that the plant's own equilibrium solver then polishes).
 
+use crate::analysis::roots::brent_root;
 use crate::error::{Error, Result};
 use nalgebra::{Matrix3, Vector3};
 
@@ -120,17 +121,18 @@ pub fn lift_off_length(top: &Vector3<f64>) -> f64 {
     if h == 0.0 {
         return d;
     }
-    // a (cosh(d/a) − 1) falls from ∞ to 0 as a grows: bisection on ln a.
-    let (mut lo, mut hi) = (1e-6 * d, 1e6 * d);
-    for _ in 0..200 {
-        let a = (lo * hi).sqrt();
-        if a * (d / a).cosh() - a > h {
-            lo = a
-        } else {
-            hi = a
-        }
+    // a (cosh(d/a) − 1) − h falls from +∞ to −h as a grows: Brent on u = ln a, from a = d/700
+    // (cosh still finite) to 1e6 d, where the curve is flat to 5e-7 d (then l = d to 1e-13).
+    let sag = |u: f64| {
+        let a = u.exp();
+        a * ((d / a).cosh() - 1.0) - h
+    };
+    let (lo, hi) = ((d / 700.0).ln(), (1e6 * d).ln());
+    let (f_lo, f_hi) = (sag(lo), sag(hi));
+    if f_hi >= 0.0 {
+        return d;
     }
-    let a = (lo * hi).sqrt();
+    let a = brent_root(sag, lo, hi, f_lo, f_hi, 1e-14).exp();
     a * (d / a).sinh()
 }
 

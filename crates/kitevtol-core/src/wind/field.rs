@@ -50,7 +50,7 @@
 //! downwind_extent]) the gust at the nearest end of the stored record is held; the mean wind
 //! is always exact. [`WindField::covers`] says whether a query is inside the span.
 
-use super::Wind;
+use super::{Wind, index_below};
 use super::dryden::{DrydenParams, DrydenState, DrydenStep};
 use super::ratio_table::RatioTable;
 use super::shear::{Shear, ln_height};
@@ -75,6 +75,8 @@ struct Level {
     inv_dt: f64,
     offset: usize,
     len: usize,
+    /// Largest fractional sample index, (len − 1) as f64.
+    r_max: f64,
 }
 
 /// Mean shear plus Dryden turbulence, queried by position (W frame) and time.
@@ -129,6 +131,7 @@ impl WindField {
                 inv_dt: 1.0 / dt,
                 offset,
                 len,
+                r_max: (len - 1) as f64,
             });
             offset = offset.saturating_add(len);
         }
@@ -199,7 +202,7 @@ impl WindField {
     fn normalised_gust(&self, x: f64, ln_z: f64, t: f64) -> [f64; 3] {
         let q = (ln_z.clamp(self.ln_level_min, self.ln_level_max) - self.ln_level_min)
             * self.inv_ln_ratio;
-        let k = (q.max(0.0) as usize).min(self.levels.len() - 2);
+        let k = index_below(q.max(0.0)).min(self.levels.len() - 2);
         let wb = (q - k as f64).clamp(0.0, 1.0);
         let wa = 1.0 - wb;
         let norm = 1.0 / (wa * wa + wb * wb).sqrt();
@@ -211,9 +214,8 @@ impl WindField {
     /// Linear interpolation of one level at s = t − x/V_k, held at the ends of the record.
     #[inline]
     fn sample(&self, level: &Level, x: f64, t: f64) -> [f64; 3] {
-        let r = ((t - x * level.inv_speed - level.s_start) * level.inv_dt)
-            .clamp(0.0, (level.len - 1) as f64);
-        let i = (r as usize).min(level.len - 2);
+        let r = ((t - x * level.inv_speed - level.s_start) * level.inv_dt).clamp(0.0, level.r_max);
+        let i = index_below(r).min(level.len - 2);
         let f = r - i as f64;
         let p = &self.samples[level.offset + i..level.offset + i + 2];
         std::array::from_fn(|c| p[0][c] + f * (p[1][c] - p[0][c]))

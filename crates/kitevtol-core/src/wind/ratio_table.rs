@@ -54,7 +54,7 @@ impl RatioTable {
     #[inline]
     pub fn ratio_ln(&self, ln_h: f64) -> f64 {
         let r = (ln_h.clamp(self.u_min, self.u_max) - self.u_min) * self.inv_du;
-        let k = (r as usize).min(POINTS - 2);
+        let k = super::index_below(r).min(POINTS - 2);
         let s = r - k as f64;
         let ([f0, d0], [f1, d1]) = (self.nodes[k], self.nodes[k + 1]);
         let (s2, s3) = (s * s, s * s * s);

@@ -29,6 +29,11 @@ pub struct DenseLu {
     /// 1/U_jj: the back substitution multiplies (a division on its critical path per row
     /// made the solve ~2× slower).
     inv_diag: Vec<f64>,
+    /// The border rows of L, row-major ((n − band_end) × n): the forward substitution
+    /// finishes each border row with one dot product instead of touching it from every column.
+    l_border: Vec<f64>,
+    /// Whether the last factorisation swapped any rows.
+    swapped: bool,
 }
 
 /// End of the nonzero run of `col` (rows `from..`) before the border `band_end`: the
@@ -58,6 +63,8 @@ impl DenseLu {
             l_end: vec![n; n],
             u_start: vec![0; n],
             inv_diag: vec![0.0; n],
+            l_border: vec![0.0; border.min(n) * n],
+            swapped: false,
         }
     }
 
@@ -119,6 +126,13 @@ impl DenseLu {
             self.u_start[j] = col[..j].iter().position(|v| *v != 0.0).unwrap_or(j);
             self.inv_diag[j] = 1.0 / col[j];
         }
+        let be = self.band_end;
+        for (r, row) in (be..n).zip(self.l_border.chunks_exact_mut(n)) {
+            for (j, v) in row.iter_mut().enumerate() {
+                *v = if j < r { a[j * n + r] } else { 0.0 };
+            }
+        }
+        self.swapped = (0..n).any(|k| self.piv[k] != k);
         true
     }
 
@@ -131,25 +145,26 @@ impl DenseLu {
     /// Solves A x = b in place (`b` becomes x), with the factors from [`factor`](Self::factor).
     pub fn solve(&self, b: &mut [f64]) {
         let n = self.n;
+        let be = self.band_end;
         let a = &self.a;
-        for k in 0..n {
-            let p = self.piv[k];
-            if p != k {
-                b.swap(k, p);
+        if self.swapped {
+            for k in 0..n {
+                b.swap(k, self.piv[k]);
             }
         }
-        for j in 0..n {
+        // Forward substitution: the band rows column by column, then each border row (rows
+        // ≥ band_end, fed by every column before it) as one dot product.
+        for j in 0..be {
             let bj = b[j];
             if bj != 0.0 {
-                let col = &a[j * n..(j + 1) * n];
-                let (e, border) = (self.l_end[j], self.band_end.max(self.l_end[j]));
-                for (x, l) in b[j + 1..e].iter_mut().zip(&col[j + 1..e]) {
-                    *x -= bj * l;
-                }
-                for (x, l) in b[border..].iter_mut().zip(&col[border..]) {
+                let e = self.l_end[j].min(be);
+                for (x, l) in b[j + 1..e].iter_mut().zip(&a[j * n + j + 1..j * n + e]) {
                     *x -= bj * l;
                 }
             }
+        }
+        for (r, row) in (be..n).zip(self.l_border.chunks_exact(n)) {
+            b[r] -= dot(&row[..r], &b[..r]);
         }
         for j in (0..n).rev() {
             b[j] *= self.inv_diag[j];
@@ -163,6 +178,20 @@ impl DenseLu {
             }
         }
     }
+}
+
+/// Σ x_i y_i with four partial sums (independent chains that vectorise).
+#[inline]
+fn dot(x: &[f64], y: &[f64]) -> f64 {
+    let ((cx, rx), (cy, ry)) = (x.as_chunks::<4>(), y.as_chunks::<4>());
+    let mut acc = [0.0; 4];
+    for (p, q) in cx.iter().zip(cy) {
+        for l in 0..4 {
+            acc[l] += p[l] * q[l];
+        }
+    }
+    let tail: f64 = rx.iter().zip(ry).map(|(p, q)| p * q).sum();
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
 #[cfg(test)]

@@ -50,10 +50,10 @@
 //! downwind_extent]) the gust at the nearest end of the stored record is held; the mean wind
 //! is always exact. [`WindField::covers`] says whether a query is inside the span.
 
-use super::{Wind, index_below};
 use super::dryden::{DrydenParams, DrydenState, DrydenStep};
 use super::ratio_table::RatioTable;
 use super::shear::{Shear, ln_height};
+use super::{Wind, index_below};
 use crate::config::WindConfig;
 use crate::error::{Error, Result, check_positive};
 use nalgebra::Vector3;

@@ -2,15 +2,12 @@
 //!
 //! [`whole_run`]: the real plant (six segments, 100 m tether, parked initial state) integrated
 //! in the simulator's pattern — inputs held between control samples (zero-order hold), the
-//! state sampled at 20 Hz from the dense output — with a bench-local P-D heading feedback.
+//! state recorded at every control sample — with a bench-local P-D heading feedback.
 
 use kitevtol_core::SystemConfig;
 use kitevtol_core::integrate::{Events, Integrator, IntegratorOptions, OdeSystem, Stats};
 use kitevtol_core::model::{Plant, PlantOptions, PlantParams, WinchInput, parked_state};
 use kitevtol_core::wind::WindField;
-
-/// Output sampling period [s] (20 Hz).
-pub const DT_OUTPUT: f64 = 0.05;
 
 /// Tether length of the runs [m].
 pub const TETHER_LENGTH: f64 = 100.0;
@@ -90,7 +87,7 @@ impl OdeSystem for Reduced<'_> {
 
 /// Result of one whole run.
 pub struct RunResult {
-    /// The state at every output sample t_k = k·`DT_OUTPUT`, k = 0 … (inclusive of t_end).
+    /// The state at every control sample t_k = k / control rate, k = 0 … (inclusive of t_end).
     pub samples: Vec<Vec<f64>>,
     /// Integrator counters over the run.
     pub stats: Stats,
@@ -104,7 +101,8 @@ fn steering(psi: f64, psi_last: f64, dt: f64) -> f64 {
 }
 
 /// Integrates `t_end` seconds with `options`, control at `control_hz` (inputs recomputed from
-/// the outputs at every sample and held), output at 20 Hz interpolated from the dense output.
+/// the outputs at every sample and held), the state recorded at every control sample with
+/// `advance_to`, as `kitevtol_core::sim` does (no dense output is needed).
 pub fn whole_run(
     s: &mut Setup,
     case: Case,
@@ -123,12 +121,10 @@ pub fn whole_run(
     let mut it = Integrator::new(options, plant.dim()).expect("valid options");
     let mut ev = Events::none();
     it.reset(0.0, &s.x0, &mut ev).expect("finite start");
-    let n_out = (t_end / DT_OUTPUT).round() as usize;
-    let mut samples = Vec::with_capacity(n_out + 1);
-    samples.push(s.x0.clone());
-    let mut buf = vec![0.0; plant.dim()];
-    let mut psi_last = plant.outputs(0.0, &s.x0).heading;
     let n_ctrl = (t_end / dt).round() as usize;
+    let mut samples = Vec::with_capacity(n_ctrl + 1);
+    samples.push(s.x0.clone());
+    let mut psi_last = plant.outputs(0.0, &s.x0).heading;
     for k in 0..n_ctrl {
         let t = k as f64 * dt;
         let psi = plant.outputs(t, it.x()).heading;
@@ -140,23 +136,14 @@ pub fn whole_run(
         } else {
             (k + 1) as f64 * dt
         };
-        let mut observe = |it: &Integrator, t1: f64| {
-            while samples.len() <= n_out {
-                let ts = samples.len() as f64 * DT_OUTPUT;
-                if ts > t1 + 1e-9 {
-                    break;
-                }
-                it.interpolate(ts.min(t1), &mut buf);
-                samples.push(buf.clone());
-            }
-        };
         let p: &Plant<WindField> = plant;
         match variant {
-            Variant::Plain => it.advance_observed(&Plain(p), t_next, &mut ev, &mut observe),
-            Variant::Reduced => it.advance_observed(&Reduced(p), t_next, &mut ev, &mut observe),
-            Variant::Shipped => it.advance_observed(p, t_next, &mut ev, &mut observe),
+            Variant::Plain => it.advance_to(&Plain(p), t_next, &mut ev),
+            Variant::Reduced => it.advance_to(&Reduced(p), t_next, &mut ev),
+            Variant::Shipped => it.advance_to(p, t_next, &mut ev),
         }
         .expect("the run integrates");
+        samples.push(it.x().to_vec());
     }
     RunResult {
         samples,

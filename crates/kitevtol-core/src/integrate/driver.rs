@@ -17,6 +17,9 @@ enum Scheme {
     Rosenbrock(RosenbrockW),
 }
 
+/// A callback after every step of [`Integrator::advance_observed`].
+type Observer<'a> = &'a mut dyn FnMut(&Integrator, f64);
+
 /// Why [`Integrator::advance_to`] returned.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Stop {
@@ -134,8 +137,32 @@ impl Integrator {
         }
     }
 
-    /// The dense-output state at t within the last step, into `out`.
-    pub fn interpolate(&self, t: f64, out: &mut [f64]) {
+    /// The dense-output state at t within the last step, into `out`. Inside an observer of
+    /// [`advance_observed`](Self::advance_observed) any t of the step is valid; after
+    /// [`advance_to`](Self::advance_to), which does not keep the dense output (it saves the
+    /// stiff method one RHS call per call when the inputs change next), only the ends of the
+    /// last step are, and a time strictly inside it is an error.
+    pub fn interpolate(&self, t: f64, out: &mut [f64]) -> Result<()> {
+        let c = self.common();
+        let ready = match &self.scheme {
+            Scheme::Explicit(_) => true,
+            Scheme::Rosenbrock(s) => s.dense_ready(),
+        };
+        if !ready && t > c.t_prev && t < c.t {
+            return Err(Error::config(
+                "integrator.interpolate.t",
+                t,
+                format!(
+                    "t_prev = {} or t = {} (advance_to keeps no dense output; use advance_observed)",
+                    c.t_prev, c.t
+                ),
+            ));
+        }
+        self.dense(t, out);
+        Ok(())
+    }
+
+    fn dense(&self, t: f64, out: &mut [f64]) {
         match &self.scheme {
             Scheme::Explicit(s) => s.interpolate(t, out),
             Scheme::Rosenbrock(s) => s.interpolate(t, out),
@@ -143,14 +170,15 @@ impl Integrator {
     }
 
     /// Integrates to `t_target` (lands on it exactly) or to the first terminal event, whichever
-    /// comes first. Non-terminal events are appended to `events.log`.
+    /// comes first. Non-terminal events are appended to `events.log`. The dense output of the
+    /// steps is computed only where events need it (see [`interpolate`](Self::interpolate)).
     pub fn advance_to<S: OdeSystem + ?Sized>(
         &mut self,
         sys: &S,
         t_target: f64,
         events: &mut Events,
     ) -> Result<Stop> {
-        self.advance_observed(sys, t_target, events, &mut |_, _| {})
+        self.advance(sys, t_target, events, None)
     }
 
     /// As [`advance_to`](Self::advance_to), calling `observer(self, t_end)` after every step:
@@ -161,6 +189,16 @@ impl Integrator {
         t_target: f64,
         events: &mut Events,
         observer: &mut dyn FnMut(&Integrator, f64),
+    ) -> Result<Stop> {
+        self.advance(sys, t_target, events, Some(observer))
+    }
+
+    fn advance<S: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &S,
+        t_target: f64,
+        events: &mut Events,
+        mut observer: Option<Observer<'_>>,
     ) -> Result<Stop> {
         if t_target.is_nan() || t_target < self.t() || !t_target.is_finite() {
             return Err(Error::config(
@@ -192,8 +230,15 @@ impl Integrator {
                 });
             }
             self.step(sys, t_target)?;
+            if observer.is_some() || !events.is_empty() {
+                if let Scheme::Rosenbrock(s) = &mut self.scheme {
+                    s.ensure_dense(sys);
+                }
+            }
             if events.is_empty() {
-                observer(self, self.t());
+                if let Some(obs) = observer.as_mut() {
+                    obs(self, self.t());
+                }
                 continue;
             }
             let (t0, t1) = (self.common().t_prev, self.t());
@@ -206,18 +251,22 @@ impl Integrator {
                     t1,
                     x1,
                     self.options.event_tol,
-                    &|t, out| me.interpolate(t, out),
+                    &|t, out| me.dense(t, out),
                     &mut buf,
                 )
             };
             match hit {
                 None => {
                     self.buf = buf;
-                    observer(self, t1);
+                    if let Some(obs) = observer.as_mut() {
+                        obs(self, t1);
+                    }
                 }
                 Some(h) => {
-                    observer(self, h.t);
-                    self.interpolate(h.t, &mut buf);
+                    if let Some(obs) = observer.as_mut() {
+                        obs(self, h.t);
+                    }
+                    self.dense(h.t, &mut buf);
                     let moved = self.reset(h.t, &buf, events);
                     self.buf = buf;
                     moved?;
@@ -285,7 +334,7 @@ pub fn integrate<S: OdeSystem + ?Sized>(
             if ts > t_valid || ts > t_end {
                 break;
             }
-            me.interpolate(ts, &mut out);
+            me.dense(ts, &mut out);
             t.push(ts);
             x.extend_from_slice(&out);
             k += 1;

@@ -183,14 +183,19 @@ impl DenseLu {
 /// Σ x_i y_i with four partial sums (independent chains that vectorise).
 #[inline]
 fn dot(x: &[f64], y: &[f64]) -> f64 {
-    let ((cx, rx), (cy, ry)) = (x.as_chunks::<4>(), y.as_chunks::<4>());
+    let (cx, cy) = (x.chunks_exact(4), y.chunks_exact(4));
+    let tail: f64 = cx
+        .remainder()
+        .iter()
+        .zip(cy.remainder())
+        .map(|(p, q)| p * q)
+        .sum();
     let mut acc = [0.0; 4];
-    for (p, q) in cx.iter().zip(cy) {
+    for (p, q) in cx.zip(cy) {
         for l in 0..4 {
             acc[l] += p[l] * q[l];
         }
     }
-    let tail: f64 = rx.iter().zip(ry).map(|(p, q)| p * q).sum();
     (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 

@@ -6,6 +6,9 @@
 //! W is refreshed after a rejected step, after `jacobian_max_age` accepted steps and after a
 //! reset of the state (not when only the inputs change: that costs one RHS call).
 //! Dense output: cubic Hermite through (x_n, f_n) and (x_{n+1}, f_{n+1}), where f_{n+1} is the first stage of the next step.
+//! f_{n+1} is computed lazily: by the next step, or by [`RosenbrockW::ensure_dense`] when the
+//! dense output is wanted. A caller that changes the inputs at t_{n+1} (a control sample) and
+//! never interpolates saves that call: f_{n+1} with the old inputs is never needed.
 
 use super::OdeSystem;
 use super::options::IntegratorOptions;
@@ -59,6 +62,8 @@ pub(crate) struct RosenbrockW {
     fx: Vec<f64>,
     f_prev: Vec<f64>,
     fx_valid: bool,
+    /// `fx` is f(t, x) with the inputs of the last step, so `interpolate` may use it.
+    dense_ready: bool,
     h_last: f64,
 }
 
@@ -117,6 +122,7 @@ impl RosenbrockW {
             fx: vec![0.0; n],
             f_prev: vec![0.0; n],
             fx_valid: false,
+            dense_ready: false,
             h_last: 0.0,
         }
     }
@@ -198,6 +204,7 @@ impl RosenbrockW {
             sys.rhs(self.c.t, &self.c.x, &mut self.fx);
             self.c.stats.rhs_calls += 1;
             self.fx_valid = true;
+            self.dense_ready = false;
         }
         if self.c.h == 0.0 {
             self.c.h = if self.c.h_init > 0.0 {
@@ -268,7 +275,7 @@ impl RosenbrockW {
                         ),
                     });
                 }
-                self.finish(sys, h, lands, t_stop, 1.0);
+                self.finish(h, lands, t_stop, 1.0);
                 return Ok(());
             }
             let errn = if finite {
@@ -278,7 +285,7 @@ impl RosenbrockW {
             };
             let (ok, fac) = self.c.ctrl.factor(errn);
             if ok {
-                self.finish(sys, h, lands, t_stop, fac);
+                self.finish(h, lands, t_stop, fac);
                 return Ok(());
             }
             self.c.non_finite = !finite;
@@ -290,28 +297,43 @@ impl RosenbrockW {
         }
     }
 
-    fn finish<Sy: OdeSystem + ?Sized>(
-        &mut self,
-        sys: &Sy,
-        h: f64,
-        lands: bool,
-        t_stop: f64,
-        fac: f64,
-    ) {
+    /// Accepts the step; f at its end is left to the next step or to `ensure_dense`.
+    fn finish(&mut self, h: f64, lands: bool, t_stop: f64, fac: f64) {
         self.c.accept(h, lands, t_stop, &mut self.x_new);
         self.h_last = h;
         let keep = self.lu_h() == h && (KEEP_LOW..=KEEP_H).contains(&fac);
         self.c.h = if keep { h } else { h * fac };
         std::mem::swap(&mut self.fx, &mut self.f_prev);
-        sys.rhs(self.c.t, &self.c.x, &mut self.fx);
-        self.c.stats.rhs_calls += 1;
+        self.fx_valid = false;
+        self.dense_ready = false;
         self.jac_age = self.jac_age.map(|a| a + 1);
     }
 
-    /// The dense-output state at t in the last accepted step [t_prev, t].
+    /// Computes f at the end of the last step if it is not there yet (one RHS call), so that
+    /// [`interpolate`](Self::interpolate) is valid; call it before the inputs change.
+    pub fn ensure_dense<Sy: OdeSystem + ?Sized>(&mut self, sys: &Sy) {
+        if !self.dense_ready && self.c.t != self.c.t_prev {
+            sys.rhs(self.c.t, &self.c.x, &mut self.fx);
+            self.c.stats.rhs_calls += 1;
+            self.fx_valid = true;
+            self.dense_ready = true;
+        }
+    }
+
+    /// Whether [`interpolate`](Self::interpolate) is valid inside the last step.
+    pub fn dense_ready(&self) -> bool {
+        self.dense_ready || self.c.t == self.c.t_prev || self.h_last == 0.0
+    }
+
+    /// The dense-output state at t in the last accepted step [t_prev, t] (after
+    /// [`ensure_dense`](Self::ensure_dense); without it only t = t_prev and t = t_end are exact).
     pub fn interpolate(&self, t: f64, out: &mut [f64]) {
-        if self.c.t == self.c.t_prev || self.h_last == 0.0 {
+        if self.c.t == self.c.t_prev || self.h_last == 0.0 || t == self.c.t {
             out.copy_from_slice(&self.c.x);
+            return;
+        }
+        if t == self.c.t_prev {
+            out.copy_from_slice(&self.c.x_prev);
             return;
         }
         let h = self.h_last;

@@ -102,6 +102,67 @@ fn zero_order_hold_loop_lands_on_samples_and_matches_exact_solution() {
     }
 }
 
+/// The same zero-order-hold loop through `advance_to` and through `advance_observed`: the
+/// states are bitwise equal (the dense output does not feed the solution), and ROS34PW2 under
+/// `advance_to` makes exactly one RHS call fewer per sample (f at the end of a sample's last
+/// step with the old inputs, which only the dense output would use). After `advance_to` the
+/// ends of the last step interpolate exactly and a time inside it is a named error; inside
+/// an observer every time of the step is available.
+#[test]
+fn advance_to_skips_the_end_derivative_only_the_dense_output_needs() {
+    let run = |observed: bool| {
+        let o = IntegratorOptions {
+            rtol: 1e-7,
+            atol: 1e-9,
+            ..IntegratorOptions::with_method(Method::Ros34pw2)
+        };
+        let mut it = Integrator::new(&o, 1).unwrap();
+        let mut ev = Events::none();
+        it.reset(0.0, &[1.0], &mut ev).unwrap();
+        let mut sys = Held { u: 0.0 };
+        let (mut y, mut worst) = (1.0f64, 0.0f64);
+        for k in 0..50 {
+            let tk = 0.1 * k as f64;
+            sys.u = tk.sin();
+            it.inputs_changed();
+            let t_next = 0.1 * (k + 1) as f64;
+            if observed {
+                let (u, yk) = (sys.u, y);
+                let mut obs = |me: &Integrator, t1: f64| {
+                    let (mut out, tm) = ([0.0], t1 - 1e-3);
+                    me.interpolate(tm, &mut out).unwrap();
+                    let exact = u + (yk - u) * (tk - tm).exp();
+                    worst = worst.max((out[0] - exact).abs());
+                };
+                it.advance_observed(&sys, t_next, &mut ev, &mut obs)
+                    .unwrap();
+            } else {
+                it.advance_to(&sys, t_next, &mut ev).unwrap();
+            }
+            y = sys.u + (y - sys.u) * (-0.1f64).exp();
+        }
+        (it, worst)
+    };
+    let (lazy, _) = run(false);
+    let (eager, worst) = run(true);
+    assert_eq!(lazy.x(), eager.x());
+    assert_eq!(lazy.stats().accepted, eager.stats().accepted);
+    assert_eq!(eager.stats().rhs_calls - lazy.stats().rhs_calls, 50);
+    // Dense output 1 ms before every step end against y(t) = u + (y_k − u) e^{−(t − t_k)}:
+    // within 1e-6, the bound of the sampled states above (the interpolant adds ~h⁴/384).
+    assert!(
+        worst > 0.0 && worst < 1e-6,
+        "dense output error {worst:e} (0: no observation)"
+    );
+    let mut out = [0.0];
+    lazy.interpolate(lazy.t(), &mut out).unwrap();
+    assert_eq!(out[0], lazy.x()[0]);
+    match lazy.interpolate(lazy.t() - 1e-3, &mut out) {
+        Err(Error::Config { field, .. }) => assert_eq!(field, "integrator.interpolate.t"),
+        other => panic!("{other:?}"),
+    }
+}
+
 /// Output every 0.05 s from the dense output matches the exact oscillator within 1e-5 at
 /// rtol = atol = 1e-7 (the interpolants are one order below the method; 100·tol margin).
 #[test]

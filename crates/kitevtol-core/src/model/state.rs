@@ -135,10 +135,11 @@ impl StateLayout {
     }
 }
 
-/// Reads three consecutive numbers starting at `offset`.
+/// Reads three consecutive numbers starting at `offset` (one bounds check, not three).
 #[inline]
 pub fn read3(x: &[f64], offset: usize) -> Vector3<f64> {
-    Vector3::new(x[offset], x[offset + 1], x[offset + 2])
+    let s = &x[offset..offset + 3];
+    Vector3::new(s[0], s[1], s[2])
 }
 
 /// Writes three consecutive numbers starting at `offset`.
@@ -147,12 +148,12 @@ pub fn write3(x: &mut [f64], offset: usize, v: &Vector3<f64>) {
     x[offset..offset + 3].copy_from_slice(v.as_slice());
 }
 
-/// Adds `v` to three consecutive numbers starting at `offset`.
+/// Adds `v` to three consecutive numbers starting at `offset` (one bounds check).
 #[inline]
 pub fn add3(x: &mut [f64], offset: usize, v: &Vector3<f64>) {
-    x[offset] += v.x;
-    x[offset + 1] += v.y;
-    x[offset + 2] += v.z;
+    for (xi, vi) in x[offset..offset + 3].iter_mut().zip(v.iter()) {
+        *xi += vi;
+    }
 }
 
 #[cfg(test)]

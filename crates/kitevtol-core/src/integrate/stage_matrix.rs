@@ -47,12 +47,14 @@ impl StageMatrix {
     pub fn factor(&mut self, jac: &[f64], d: f64, h: f64) -> bool {
         let (n, nq) = (self.n, self.nq);
         let m = n - nq;
+        // Multiplications by 1/d = γh instead of a division per entry (2 300 per factorisation).
+        let inv_d = 1.0 / d;
         let a = self.lu.matrix_mut();
         for (c, col) in a.chunks_exact_mut(m).enumerate() {
             for (r, v) in col.iter_mut().enumerate() {
                 let mut w = jac[(nq + r) * n + nq + c];
                 if c < nq {
-                    w += jac[(nq + r) * n + c] / d;
+                    w += jac[(nq + r) * n + c] * inv_d;
                 }
                 *v = -w;
             }
@@ -60,7 +62,7 @@ impl StageMatrix {
         }
         for (i, col) in self.wq.chunks_exact_mut(m).enumerate() {
             for (r, v) in col.iter_mut().enumerate() {
-                *v = jac[(nq + r) * n + i] / d;
+                *v = jac[(nq + r) * n + i] * inv_d;
             }
             let lo = col.iter().position(|v| *v != 0.0).unwrap_or(m);
             let hi = col.iter().rposition(|v| *v != 0.0).map_or(lo, |r| r + 1);
@@ -95,8 +97,9 @@ impl StageMatrix {
             }
         }
         self.lu.solve(rest);
+        let inv_d = 1.0 / d;
         for i in 0..nq {
-            bq[i] = (self.rq[i] + rest[i]) / d;
+            bq[i] = (self.rq[i] + rest[i]) * inv_d;
         }
     }
 }

@@ -230,10 +230,11 @@ impl Integrator {
                 });
             }
             self.step(sys, t_target)?;
-            if observer.is_some() || !events.is_empty() {
-                if let Scheme::Rosenbrock(s) = &mut self.scheme {
-                    s.ensure_dense(sys);
-                }
+            // The dense output costs the stiff method one RHS call: only for an observer or
+            // to locate an event that happened in this step.
+            let dense = observer.is_some() || events.crosses(self.t(), self.x());
+            if let (true, Scheme::Rosenbrock(s)) = (dense, &mut self.scheme) {
+                s.ensure_dense(sys);
             }
             if events.is_empty() {
                 if let Some(obs) = observer.as_mut() {

@@ -12,6 +12,19 @@ pub enum Direction {
     Either,
 }
 
+impl Direction {
+    /// Whether g going from `ga` to `gb` is a crossing in this direction.
+    fn crossed(self, ga: f64, gb: f64) -> bool {
+        let rising = ga < 0.0 && gb >= 0.0;
+        let falling = ga > 0.0 && gb <= 0.0;
+        match self {
+            Direction::Rising => rising,
+            Direction::Falling => falling,
+            Direction::Either => rising || falling,
+        }
+    }
+}
+
 /// The event function type: g(t, x), an event where it changes sign.
 pub type EventFn = dyn Fn(f64, &[f64]) -> f64 + Send + Sync;
 
@@ -116,6 +129,15 @@ impl Events {
         self.armed = false;
     }
 
+    /// Whether any g changes sign (in its direction) between the last reference and (t1, x1),
+    /// i.e. whether [`check`](Self::check) will need the dense output. Changes nothing.
+    pub(crate) fn crosses(&self, t1: f64, x1: &[f64]) -> bool {
+        self.list
+            .iter()
+            .zip(&self.g_prev)
+            .any(|(e, &ga)| e.direction.crossed(ga, (e.g)(t1, x1)))
+    }
+
     /// After a step [t0, t1] ending at x1: the earliest terminal hit (if any) and the
     /// non-terminal hits up to it, pushed to the log in time order. `interp(t, out)` is the
     /// dense output of the step; `buf` a work vector of the state's length.
@@ -134,12 +156,7 @@ impl Events {
             let ga = self.g_prev[index];
             let gb = (e.g)(t1, x1);
             self.g_prev[index] = gb;
-            let crossed = match e.direction {
-                Direction::Rising => ga < 0.0 && gb >= 0.0,
-                Direction::Falling => ga > 0.0 && gb <= 0.0,
-                Direction::Either => (ga < 0.0 && gb >= 0.0) || (ga > 0.0 && gb <= 0.0),
-            };
-            if !crossed {
+            if !e.direction.crossed(ga, gb) {
                 continue;
             }
             let t = illinois(

@@ -1,5 +1,6 @@
 //! Whole runs of the real plant (issue 4): 6 segments, 100 m tether, parked start, 100 s with
-//! ROS34PW2 at its default options, inputs held between control samples, output at 20 Hz.
+//! ROS34PW2 at its default options, inputs held between control samples, the state recorded
+//! at every control sample.
 //!
 //! Before timing, each case prints its real-time factor (simulated time / wall time of one
 //! run), its counters, and — for the turbulent cases — the kite position error after 10 s

@@ -129,7 +129,8 @@ impl Integrator {
         }
     }
 
-    /// Takes one accepted step towards `t_stop` (> t), never past it.
+    /// Takes one accepted step towards `t_stop` (> t), never past it. Like
+    /// [`advance_to`](Self::advance_to) it leaves ROS34PW2 without the dense output of the step.
     pub fn step<S: OdeSystem + ?Sized>(&mut self, sys: &S, t_stop: f64) -> Result<()> {
         match &mut self.scheme {
             Scheme::Explicit(s) => s.step(sys, t_stop),
@@ -138,22 +139,24 @@ impl Integrator {
     }
 
     /// The dense-output state at t within the last step, into `out`. Inside an observer of
-    /// [`advance_observed`](Self::advance_observed) any t of the step is valid; after
-    /// [`advance_to`](Self::advance_to), which does not keep the dense output (it saves the
-    /// stiff method one RHS call per call when the inputs change next), only the ends of the
-    /// last step are, and a time strictly inside it is an error.
+    /// [`advance_observed`](Self::advance_observed) any t of the step is valid (and the explicit
+    /// methods always have it). After [`advance_to`](Self::advance_to) or
+    /// [`step`](Self::step), ROS34PW2 keeps no dense output (it saves one RHS call per control
+    /// sample whose inputs change next): only the two ends of the last step are exact, and any
+    /// other t is an error naming `integrator.interpolate.t`.
     pub fn interpolate(&self, t: f64, out: &mut [f64]) -> Result<()> {
         let c = self.common();
         let ready = match &self.scheme {
             Scheme::Explicit(_) => true,
             Scheme::Rosenbrock(s) => s.dense_ready(),
         };
-        if !ready && t > c.t_prev && t < c.t {
+        if !ready && t != c.t_prev && t != c.t {
             return Err(Error::config(
                 "integrator.interpolate.t",
                 t,
                 format!(
-                    "t_prev = {} or t = {} (advance_to keeps no dense output; use advance_observed)",
+                    "t_prev = {} or t = {} (no dense output kept by advance_to or step; \
+                     use advance_observed)",
                     c.t_prev, c.t
                 ),
             ));

@@ -3,7 +3,9 @@
 //!
 //! Storage is column-major so that both the elimination and the triangular solves are
 //! column updates (axpy) on contiguous memory: no floating-point reduction chains, which
-//! made a row-major (dot-product) solve ~10× slower at n ≈ 70 (measured with `perf`).
+//! made a row-major (dot-product) solve ~10× slower at n ≈ 70 (measured with `perf`). The one
+//! exception is the few dense border rows of L, each finished by a single dot product with
+//! four partial sums (cheaper than touching them from every column).
 
 /// Threshold partial pivoting: the diagonal stays the pivot unless the largest entry below it
 /// is more than 1/PIVOT_THRESHOLD times larger (threshold pivoting, as in the sparse solvers

@@ -58,7 +58,7 @@ pub(crate) struct RosenbrockW {
     fs: Vec<f64>,
     x_new: Vec<f64>,
     err: Vec<f64>,
-    /// f(t, x) and f(t_prev, x_prev).
+    /// f(t, x) while `fx_valid` or `dense_ready`, else stale; f(t_prev, x_prev).
     fx: Vec<f64>,
     f_prev: Vec<f64>,
     fx_valid: bool,
@@ -127,16 +127,19 @@ impl RosenbrockW {
         }
     }
 
-    /// Forgets f(t, x) and the controller history (the inputs changed); the Jacobian and its
-    /// LU are kept (a W-method needs only an approximation), so this costs one RHS call.
+    /// Forgets f(t, x) and the controller history (the inputs changed): the next step
+    /// recomputes f with the new inputs (one RHS call). The Jacobian and its LU are kept (a
+    /// W-method needs only an approximation), and so is an end-of-step f the dense output of
+    /// the last step already has (it belongs to the old inputs).
     pub fn invalidate(&mut self) {
         self.fx_valid = false;
         self.c.ctrl.reset();
     }
 
-    /// Also forgets the Jacobian (the state jumped or the model switched).
+    /// Also forgets the Jacobian and the dense output (the state jumped or the model switched).
     pub fn forget_jacobian(&mut self) {
         self.invalidate();
+        self.dense_ready = false;
         self.jac_age = None;
         self.invalidate_lu();
     }

@@ -142,7 +142,7 @@ pub fn simulate(config: &SystemConfig, options: &SimOptions) -> Result<SimResult
         check_state(t_now - warmup, x, &plant)?;
         // The only other terminal event: the minimal tether length ends the run.
         let finished = matches!(stop, Stop::Event(hit) if hit.index == MIN_TETHER_LENGTH);
-        if k >= n_w && (finished || (k + 1 - n_w) % decimation == 0) {
+        if k >= n_w && (finished || (k + 1 - n_w).is_multiple_of(decimation)) {
             let y = plant.outputs(t_now, x);
             let w = kite_wind(t_now, &y);
             let r = control.heading_reference();

@@ -106,8 +106,8 @@ fn zero_order_hold_loop_lands_on_samples_and_matches_exact_solution() {
 /// states are bitwise equal (the dense output does not feed the solution), and ROS34PW2 under
 /// `advance_to` makes exactly one RHS call fewer per sample (f at the end of a sample's last
 /// step with the old inputs, which only the dense output would use). After `advance_to` the
-/// ends of the last step interpolate exactly and a time inside it is a named error; inside
-/// an observer every time of the step is available.
+/// ends of the last step interpolate exactly and any other time is a named error; inside an
+/// observer every time of the step is available.
 #[test]
 fn advance_to_skips_the_end_derivative_only_the_dense_output_needs() {
     let run = |observed: bool| {
@@ -157,9 +157,12 @@ fn advance_to_skips_the_end_derivative_only_the_dense_output_needs() {
     let mut out = [0.0];
     lazy.interpolate(lazy.t(), &mut out).unwrap();
     assert_eq!(out[0], lazy.x()[0]);
-    match lazy.interpolate(lazy.t() - 1e-3, &mut out) {
-        Err(Error::Config { field, .. }) => assert_eq!(field, "integrator.interpolate.t"),
-        other => panic!("{other:?}"),
+    // Inside the step, or past it (the Hermite formula would use a stale f): named errors.
+    for t in [lazy.t() - 1e-3, lazy.t() + 1e-3] {
+        match lazy.interpolate(t, &mut out) {
+            Err(Error::Config { field, .. }) => assert_eq!(field, "integrator.interpolate.t"),
+            other => panic!("{t}: {other:?}"),
+        }
     }
 }
 

@@ -235,8 +235,9 @@ impl Integrator {
             self.step(sys, t_target)?;
             // The dense output costs the stiff method one RHS call: only for an observer or
             // to locate an event that happened in this step.
-            let dense = observer.is_some() || events.crosses(self.t(), self.x());
-            if let (true, Scheme::Rosenbrock(s)) = (dense, &mut self.scheme) {
+            let crossed = !events.is_empty() && events.crosses(self.t(), self.x());
+            if let (true, Scheme::Rosenbrock(s)) = (observer.is_some() || crossed, &mut self.scheme)
+            {
                 s.ensure_dense(sys);
             }
             if events.is_empty() {
@@ -249,11 +250,9 @@ impl Integrator {
             let mut buf = std::mem::take(&mut self.buf);
             let hit = {
                 let me = &*self;
-                let x1 = me.x();
                 events.check(
                     t0,
                     t1,
-                    x1,
                     self.options.event_tol,
                     &|t, out| me.dense(t, out),
                     &mut buf,

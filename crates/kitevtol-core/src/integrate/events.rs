@@ -81,6 +81,8 @@ pub struct EventHit {
 pub struct Events {
     list: Vec<Event>,
     g_prev: Vec<f64>,
+    /// g at the end of the step just taken, from [`crosses`](Self::crosses).
+    g_next: Vec<f64>,
     armed: bool,
     /// Every event hit so far (terminal and non-terminal), in time order.
     pub log: Vec<EventHit>,
@@ -98,6 +100,7 @@ impl Events {
         Events {
             list,
             g_prev: vec![0.0; k],
+            g_next: vec![0.0; k],
             armed: false,
             log: Vec::new(),
         }
@@ -129,23 +132,26 @@ impl Events {
         self.armed = false;
     }
 
-    /// Whether any g changes sign (in its direction) between the last reference and (t1, x1),
-    /// i.e. whether [`check`](Self::check) will need the dense output. Changes nothing.
-    pub(crate) fn crosses(&self, t1: f64, x1: &[f64]) -> bool {
-        self.list
-            .iter()
-            .zip(&self.g_prev)
-            .any(|(e, &ga)| e.direction.crossed(ga, (e.g)(t1, x1)))
+    /// Evaluates every g at the end (t1, x1) of a step and tells whether any changed sign (in
+    /// its direction) since the last reference, i.e. whether [`check`](Self::check), which
+    /// must follow for the same step, will need the dense output.
+    pub(crate) fn crosses(&mut self, t1: f64, x1: &[f64]) -> bool {
+        let mut any = false;
+        for ((e, g), &ga) in self.list.iter().zip(&mut self.g_next).zip(&self.g_prev) {
+            *g = (e.g)(t1, x1);
+            any |= e.direction.crossed(ga, *g);
+        }
+        any
     }
 
-    /// After a step [t0, t1] ending at x1: the earliest terminal hit (if any) and the
-    /// non-terminal hits up to it, pushed to the log in time order. `interp(t, out)` is the
-    /// dense output of the step; `buf` a work vector of the state's length.
+    /// After a step [t0, t1] whose end values g were taken by [`crosses`](Self::crosses): the
+    /// earliest terminal hit (if any) and the non-terminal hits up to it, pushed to the log in
+    /// time order. `interp(t, out)` is the dense output of the step; `buf` a work vector of the
+    /// state's length.
     pub(crate) fn check(
         &mut self,
         t0: f64,
         t1: f64,
-        x1: &[f64],
         tol: f64,
         interp: &dyn Fn(f64, &mut [f64]),
         buf: &mut [f64],
@@ -153,8 +159,7 @@ impl Events {
         let first_log = self.log.len();
         let mut terminal: Option<EventHit> = None;
         for (index, e) in self.list.iter().enumerate() {
-            let ga = self.g_prev[index];
-            let gb = (e.g)(t1, x1);
+            let (ga, gb) = (self.g_prev[index], self.g_next[index]);
             self.g_prev[index] = gb;
             if !e.direction.crossed(ga, gb) {
                 continue;

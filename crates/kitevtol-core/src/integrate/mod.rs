@@ -6,6 +6,7 @@
 //! control loop with inputs held between samples, [`integrate`] for output on a fixed grid,
 //! both with [`Events`] located on the dense output.
 
+mod block_lu;
 mod driver;
 mod events;
 mod explicit;

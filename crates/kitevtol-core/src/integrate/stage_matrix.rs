@@ -8,20 +8,34 @@
 //! [d I − W_vv − W_vq/d, −W_vz; −W_zv − W_zq/d, d I − W_zz] (u_v, u_z) = (r_v, r_z) + W_·q r_q / d.
 //!
 //! The result is the same solve up to rounding; LUs cost (1 − n_q/n)³ and solves about half.
+//!
+//! When n_q is a multiple of 3 (the points of a mechanical system), the velocity rows are
+//! handled as 3×3 blocks: W_vq by its nonzero blocks and the matrix by [`BlockLu`], with the
+//! pivoting [`DenseLu`] as the fallback when the block factorisation refuses (a multiplier
+//! block above the threshold). Otherwise every row is scalar and only [`DenseLu`] is used.
 
+use super::block_lu::{BlockLu, nonzero_range};
 use super::lu::DenseLu;
+use nalgebra::{Matrix3, Vector3};
 
 /// The factored stage matrix.
 #[derive(Debug, Clone)]
 pub(crate) struct StageMatrix {
     n: usize,
     nq: usize,
+    /// Number of 3×3 block rows (n_q/3 when n_q is a multiple of 3, else 0).
+    nb: usize,
     lu: DenseLu,
-    /// W[n_q.., ..n_q] / d, column-major ((n − n_q) × n_q).
-    wq: Vec<f64>,
-    /// Rows [lo, hi) of each column of `wq` outside which it is exactly zero (a mechanical
-    /// W is sparse: a position moves the forces of its neighbours only).
-    wq_rows: Vec<(usize, usize)>,
+    block_lu: Option<BlockLu>,
+    /// Whether the last factorisation is the block one.
+    blocked: bool,
+    /// The nonzero 3×3 blocks (i, j) of W[n_q.., ..n_q] / d in the block rows.
+    wq_blocks: Vec<(usize, usize, Matrix3<f64>)>,
+    /// The scalar rows (from 3 nb on) of W[n_q.., ..n_q] / d, row-major ((n − n_q − 3 nb) × n_q).
+    wq_rows: Vec<f64>,
+    /// Columns [lo, hi) of each scalar row outside which it is exactly zero (a mechanical W
+    /// is sparse: a position moves the forces of its neighbours only).
+    wq_range: Vec<(usize, usize)>,
     rq: Vec<f64>,
     /// The step the factorisation was built for; 0 = none.
     pub h: f64,
@@ -31,12 +45,18 @@ impl StageMatrix {
     /// Storage for dimension n with n_q leading positions (0 = no structure; 2 n_q ≤ n).
     pub fn new(n: usize, nq: usize) -> Self {
         let m = n - nq;
+        let nb = if nq.is_multiple_of(3) { nq / 3 } else { 0 };
+        let scalar_rows = m - 3 * nb;
         StageMatrix {
             n,
             nq,
+            nb,
             lu: DenseLu::with_border(m, n - 2 * nq),
-            wq: vec![0.0; m * nq],
-            wq_rows: vec![(0, m); nq],
+            block_lu: (nb > 0).then(|| BlockLu::new(nb, scalar_rows)),
+            blocked: false,
+            wq_blocks: Vec::with_capacity(nb * nb),
+            wq_rows: vec![0.0; scalar_rows * nq],
+            wq_range: vec![(0, nq); scalar_rows],
             rq: vec![0.0; nq],
             h: 0.0,
         }
@@ -60,16 +80,13 @@ impl StageMatrix {
             }
             col[c] += d;
         }
-        for (i, col) in self.wq.chunks_exact_mut(m).enumerate() {
-            for (r, v) in col.iter_mut().enumerate() {
-                *v = jac[(nq + r) * n + i] * inv_d;
-            }
-            let lo = col.iter().position(|v| *v != 0.0).unwrap_or(m);
-            let hi = col.iter().rposition(|v| *v != 0.0).map_or(lo, |r| r + 1);
-            self.wq_rows[i] = (lo, hi);
-        }
+        self.fill_wq(jac, inv_d);
         self.h = 0.0;
-        if self.lu.factor() {
+        self.blocked = match &mut self.block_lu {
+            Some(b) => b.factor(self.lu.matrix_mut()),
+            None => false,
+        };
+        if self.blocked || self.lu.factor() {
             self.h = h;
             true
         } else {
@@ -77,26 +94,68 @@ impl StageMatrix {
         }
     }
 
+    /// Stores W[n_q.., ..n_q]/d: its nonzero 3×3 blocks in the block rows, its scalar rows
+    /// with their nonzero ranges.
+    fn fill_wq(&mut self, jac: &[f64], inv_d: f64) {
+        let (n, nq, nb) = (self.n, self.nq, self.nb);
+        if nq == 0 {
+            return;
+        }
+        self.wq_blocks.clear();
+        for i in 0..nb {
+            for j in 0..nb {
+                let blk = Matrix3::from_fn(|r, c| jac[(nq + 3 * i + r) * n + 3 * j + c]);
+                if blk.iter().any(|v| *v != 0.0) {
+                    self.wq_blocks.push((i, j, blk * inv_d));
+                }
+            }
+        }
+        for ((r, row), range) in self
+            .wq_rows
+            .chunks_exact_mut(nq)
+            .enumerate()
+            .zip(&mut self.wq_range)
+        {
+            let jrow = &jac[(nq + 3 * nb + r) * n..(nq + 3 * nb + r) * n + nq];
+            for (v, w) in row.iter_mut().zip(jrow) {
+                *v = w * inv_d;
+            }
+            *range = nonzero_range(row);
+        }
+    }
+
     /// Solves in place (`b` = r on entry, u on return), with d as given to `factor`.
     pub fn solve(&mut self, b: &mut [f64], d: f64) {
-        let (n, nq) = (self.n, self.nq);
-        let m = n - nq;
+        let nq = self.nq;
         if nq == 0 {
             self.lu.solve(b);
             return;
         }
         let (bq, rest) = b.split_at_mut(nq);
         self.rq.copy_from_slice(bq);
-        // Only the rows where W_vq can be nonzero: adding ri·0 changes nothing, and a
-        // non-finite ri still makes u_q non-finite below, so the step still fails.
-        for ((col, &(lo, hi)), &ri) in self.wq.chunks_exact(m).zip(&self.wq_rows).zip(&self.rq) {
-            if ri != 0.0 {
-                for (x, w) in rest[lo..hi].iter_mut().zip(&col[lo..hi]) {
-                    *x += ri * w;
-                }
+        {
+            let (r3, _) = self.rq.as_chunks::<3>();
+            let (x3, _) = rest.as_chunks_mut::<3>();
+            for (i, j, blk) in &self.wq_blocks {
+                x3[*i] = (Vector3::from(x3[*i]) + blk * Vector3::from(r3[*j])).into();
             }
         }
-        self.lu.solve(rest);
+        let scalar = &mut rest[3 * self.nb..];
+        for ((x, row), &(lo, hi)) in scalar
+            .iter_mut()
+            .zip(self.wq_rows.chunks_exact(nq))
+            .zip(&self.wq_range)
+        {
+            *x += row[lo..hi]
+                .iter()
+                .zip(&self.rq[lo..hi])
+                .map(|(w, r)| w * r)
+                .sum::<f64>();
+        }
+        match &self.block_lu {
+            Some(b) if self.blocked => b.solve(rest),
+            _ => self.lu.solve(rest),
+        }
         let inv_d = 1.0 / d;
         for i in 0..nq {
             bq[i] = (self.rq[i] + rest[i]) * inv_d;
@@ -109,10 +168,12 @@ mod tests {
     use super::*;
 
     /// The plant's stage matrix at the parked state (6 segments, uniform 10 m/s, h = 0.02 s
-    /// and 0.002 s) keeps every diagonal pivot under threshold pivoting: its band survives.
-    /// (Partial pivoting swapped 13 of its 35 rows before.)
+    /// and 0.002 s) is factored by 3×3 blocks (no multiplier block above the threshold), and
+    /// the block solve equals the pivoting dense LU's to 1e-10 relative (rounding). The dense
+    /// LU keeps every diagonal pivot there: its band survives (partial pivoting swapped 13 of
+    /// its 35 rows).
     #[test]
-    fn parked_plant_stage_matrix_needs_no_row_swaps() {
+    fn parked_plant_stage_matrix_factors_by_blocks() {
         use crate::integrate::OdeSystem;
         let cfg = crate::SystemConfig::default();
         let options = crate::model::PlantOptions::default();
@@ -126,10 +187,66 @@ mod tests {
         let (mut jac, mut scratch) = (vec![0.0; n * n], vec![0.0; 2 * n]);
         plant.jacobian(0.0, &x, &fx, &mut jac, &mut scratch);
         let mut st = StageMatrix::new(n, plant.second_order_dim());
+        let r: Vec<f64> = (0..n).map(|i| ((i * 7) % 5) as f64 - 2.0).collect();
         for h in [0.02, 0.002] {
             let d = 1.0 / (crate::integrate::tableau::ROS34PW2.gamma * h);
             assert!(st.factor(&jac, d, h));
+            assert!(st.blocked, "h = {h}");
+            let mut by_blocks = r.clone();
+            st.solve(&mut by_blocks, d);
+            assert!(st.lu.factor());
             assert_eq!(st.lu.swaps(), 0, "h = {h}");
+            st.blocked = false;
+            let mut dense = r.clone();
+            st.solve(&mut dense, d);
+            let scale = dense.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for i in 0..n {
+                assert!(
+                    (by_blocks[i] - dense[i]).abs() < 1e-10 * scale,
+                    "h = {h}, {i}: {} vs {}",
+                    by_blocks[i],
+                    dense[i]
+                );
+            }
+        }
+    }
+
+    /// Two points (n = 12, n_q = 6) whose first velocity block is nearly cancelled by d
+    /// (W_vv,00 = 0.99 I at d = 1, no stiffness) while the second couples to it with −I: the multiplier
+    /// block has ∞-norm 100 > 1/τ, so the block factorisation refuses, the pivoting dense LU
+    /// takes over (it swaps rows), and the solve equals the unreduced full-size one to 1e-12
+    /// relative (rounding).
+    #[test]
+    fn refused_block_factorisation_falls_back_to_pivoting() {
+        let (n, nq) = (12, 6);
+        let mut jac = vec![0.0; n * n];
+        for i in 0..nq {
+            jac[i * n + nq + i] = 1.0;
+        }
+        for i in 0..3 {
+            jac[(nq + 3 + i) * n + 3 + i] = -0.5;
+            jac[(nq + i) * n + nq + i] = 0.99;
+            jac[(nq + 3 + i) * n + nq + i] = -1.0;
+            jac[(nq + 3 + i) * n + nq + 3 + i] = 0.2;
+        }
+        let (h, d) = (1.0 / 0.435_866_521_508_459, 1.0);
+        let mut red = StageMatrix::new(n, nq);
+        assert!(red.factor(&jac, d, h));
+        assert!(!red.blocked);
+        assert!(red.lu.swaps() > 0);
+        let mut full = StageMatrix::new(n, 0);
+        assert!(full.factor(&jac, d, h));
+        let r: Vec<f64> = (0..n).map(|i| i as f64 - 4.0).collect();
+        let (mut a, mut b) = (r.clone(), r.clone());
+        full.solve(&mut a, d);
+        red.solve(&mut b, d);
+        for i in 0..n {
+            assert!(
+                (a[i] - b[i]).abs() < 1e-12 * a[i].abs().max(1.0),
+                "{i}: {} vs {}",
+                a[i],
+                b[i]
+            );
         }
     }
 

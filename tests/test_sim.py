@@ -67,6 +67,9 @@ def test_same_seed_same_bits_other_seed_differs() -> None:
         assert np.array_equal(getattr(a, name), getattr(b, name))
     assert not np.array_equal(a.positions, c.positions)
     assert a.metadata["seed"] == 7
+    # In turbulence every stage matrix of the plant factors by 3×3 blocks: the pivoting
+    # dense LU is only the fallback for a matrix the block LU refuses.
+    assert a.metadata["factorizations"] > 0 and a.metadata["dense_factorizations"] == 0
 
 
 @pytest.mark.parametrize(

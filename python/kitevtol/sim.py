@@ -82,8 +82,10 @@ class SimulationResult:
     steering: Array
     """Steering input u_s held over the sample ending at each time [-]."""
     metadata: dict[str, Any]
-    """wall_time, setup_time [s], real_time_factor, seed, w20, segments, options, config,
-    integrator counters."""
+    """wall_time, setup_time [s], real_time_factor, seed, w20, segments, options, config, and
+    the integrator counters rhs_calls, jacobians, factorizations, dense_factorizations (those
+    done by the pivoting dense LU instead of the 3×3-block one), accepted_steps,
+    rejected_steps."""
 
     def point(self, name: str) -> Array:
         """Positions of one point over time, shape (n_t, 3) [m]."""

@@ -50,6 +50,7 @@ pub fn simulate<'py>(
     meta.set_item("rhs_calls", s.rhs_calls)?;
     meta.set_item("jacobians", s.jacobians)?;
     meta.set_item("factorizations", s.factorizations)?;
+    meta.set_item("dense_factorizations", s.dense_factorizations)?;
     meta.set_item("accepted_steps", s.accepted)?;
     meta.set_item("rejected_steps", s.rejected)?;
     meta.set_item("events", result.events.clone())?;

@@ -177,6 +177,9 @@ impl RosenbrockW {
             .as_mut()
             .is_some_and(|st| st.factor(&self.jac, d, h));
         if ok {
+            if self.stage.as_ref().is_some_and(|st| !st.blocked) {
+                self.c.stats.dense_factorizations += 1;
+            }
             Ok(())
         } else {
             Err(Error::Simulation {

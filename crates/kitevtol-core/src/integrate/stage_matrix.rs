@@ -28,7 +28,7 @@ pub(crate) struct StageMatrix {
     lu: DenseLu,
     block_lu: Option<BlockLu>,
     /// Whether the last factorisation is the block one.
-    blocked: bool,
+    pub blocked: bool,
     /// The nonzero 3×3 blocks (i, j) of W[n_q.., ..n_q] / d in the block rows.
     wq_blocks: Vec<(usize, usize, Matrix3<f64>)>,
     /// The scalar rows (from 3 nb on) of W[n_q.., ..n_q] / d, row-major ((n − n_q − 3 nb) × n_q).

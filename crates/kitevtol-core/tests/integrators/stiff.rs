@@ -147,8 +147,9 @@ impl kitevtol_core::integrate::OdeSystem for Unstructured {
     }
 }
 
-/// The reduced (second-order) solve changes only rounding. With fixed steps (1 ms, 1 s, the
-/// Jacobian refreshed every 50 steps) the states agree to 1e-7 (states up to ~35 m: a relative
+/// The reduced (second-order) solve by 3×3 blocks changes only rounding. Against the full
+/// dense LU of the unstructured system (which never uses the block LU), with fixed steps
+/// (1 ms, 1 s, the Jacobian refreshed every 50 steps) the states agree to 1e-7 (states up to ~35 m: a relative
 /// 3e-9: rounding amplified by the stiff stage matrices); adaptively, a rounding
 /// difference may flip a borderline step decision, so there the runs agree to the tolerance
 /// (1e-3 m at rtol = atol = 1e-4) with step counts within 2 %.
@@ -168,8 +169,14 @@ fn second_order_reduction_gives_the_same_trajectory() {
         fixed_step: 1e-3,
         ..IntegratorOptions::with_method(Method::Ros34pw2)
     };
-    let (a, _) = run(&sys, &x0, 1.0, &o);
-    let (b, _) = run(&Unstructured(sys), &x0, 1.0, &o);
+    let (a, ia) = run(&sys, &x0, 1.0, &o);
+    let (b, ib) = run(&Unstructured(sys), &x0, 1.0, &o);
+    let (sa, sb) = (ia.stats(), ib.stats());
+    assert!(
+        sa.factorizations > 0 && sa.dense_factorizations == 0,
+        "{sa:?}"
+    );
+    assert_eq!(sb.dense_factorizations, sb.factorizations);
     let diff = max_diff(&a, &b);
     eprintln!("fixed steps, reduced vs full: max state difference {diff:.2e}");
     assert!(diff < 1e-7, "{diff}");

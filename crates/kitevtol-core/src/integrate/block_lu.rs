@@ -76,16 +76,20 @@ impl BlockLu {
         }
     }
 
-    /// Factors M, given column-major ((i, j) at j·m + i, m = 3 nb + nz). Returns `false` when
-    /// a pivot block is singular or not finite or a multiplier block exceeds the threshold
-    /// (then nothing from this call may be used).
-    pub fn factor(&mut self, a: &[f64]) -> bool {
+    /// Factors M, given its 3×3 blocks `block(i, j)` of A (`None` for a zero block) and its
+    /// border entries `entry(r, c)` (r or c ≥ 3 nb). Returns `false` when a pivot block is
+    /// singular or not finite or a multiplier block exceeds the threshold (then nothing from
+    /// this call may be used).
+    pub fn factor(
+        &mut self,
+        block: impl Fn(usize, usize) -> Option<Matrix3<f64>>,
+        entry: impl Fn(usize, usize) -> f64,
+    ) -> bool {
         let (nb, nz) = (self.nb, self.nz);
-        let m = 3 * nb + nz;
         for (ij, (blk, nzero)) in self.blocks.iter_mut().zip(&mut self.nonzero).enumerate() {
-            let (i, j) = (ij / nb, ij % nb);
-            *blk = Matrix3::from_fn(|r, c| a[(3 * j + c) * m + 3 * i + r]);
-            *nzero = blk.iter().any(|v| *v != 0.0);
+            let b = block(ij / nb, ij % nb);
+            *nzero = b.is_some();
+            *blk = b.unwrap_or_else(Matrix3::zeros);
         }
         for k in 0..nb {
             let Some(inv) = self.blocks[k * nb + k].try_inverse() else {
@@ -134,9 +138,10 @@ impl BlockLu {
             return true;
         }
         let na = 3 * nb;
-        for c in 0..nz {
-            let col = &mut self.a_inv_b[c * na..(c + 1) * na];
-            col.copy_from_slice(&a[(na + c) * m..(na + c) * m + na]);
+        for (c, col) in self.a_inv_b.chunks_exact_mut(na).enumerate() {
+            for (r, v) in col.iter_mut().enumerate() {
+                *v = entry(r, na + c);
+            }
         }
         let mut x = std::mem::take(&mut self.a_inv_b);
         for col in x.chunks_exact_mut(na) {
@@ -150,7 +155,7 @@ impl BlockLu {
             .enumerate()
         {
             for (j, v) in row.iter_mut().enumerate() {
-                *v = a[j * m + na + r];
+                *v = entry(na + r, j);
             }
             *range = nonzero_range(row);
         }
@@ -159,7 +164,7 @@ impl BlockLu {
             let x = &self.a_inv_b[c * na..(c + 1) * na];
             for (r, row) in self.c.chunks_exact(na).enumerate() {
                 let cx: f64 = row.iter().zip(x).map(|(p, q)| p * q).sum();
-                s[c * nz + r] = a[(na + c) * m + na + r] - cx;
+                s[c * nz + r] = entry(na + r, na + c) - cx;
             }
         }
         self.schur.factor()
@@ -218,6 +223,16 @@ impl BlockLu {
 mod tests {
     use super::*;
 
+    /// Factors a dense matrix through the block interface (a block is zero when all its
+    /// entries are).
+    fn factor_dense(lu: &mut BlockLu, a: &nalgebra::DMatrix<f64>) -> bool {
+        let block = |i: usize, j: usize| {
+            let b = Matrix3::from_fn(|r, c| a[(3 * i + r, 3 * j + c)]);
+            b.iter().any(|v| *v != 0.0).then_some(b)
+        };
+        lu.factor(block, |r, c| a[(r, c)])
+    }
+
     /// A block-tridiagonal 4-block matrix with a dense 2-block corner and 2 border rows and
     /// columns, diagonally dominant: the block LU solves it like nalgebra's pivoting LU to
     /// 1e-12 relative (well conditioned; this is rounding).
@@ -239,8 +254,7 @@ mod tests {
             }
         });
         let mut lu = BlockLu::new(nb, nz);
-        let col_major: Vec<f64> = a.iter().copied().collect();
-        assert!(lu.factor(&col_major));
+        assert!(factor_dense(&mut lu, &a));
         let b = nalgebra::DVector::from_fn(m, |i, _| i as f64 - 2.5);
         let mut x: Vec<f64> = b.iter().copied().collect();
         lu.solve(&mut x);
@@ -262,11 +276,11 @@ mod tests {
         let mut a = nalgebra::DMatrix::<f64>::identity(m, m);
         a[(3, 0)] = 20.0;
         let mut lu = BlockLu::new(2, 0);
-        assert!(!lu.factor(a.as_slice()));
+        assert!(!factor_dense(&mut lu, &a));
         a[(3, 0)] = 5.0;
-        assert!(lu.factor(a.as_slice()));
+        assert!(factor_dense(&mut lu, &a));
         a[(0, 0)] = 0.0;
         a[(3, 0)] = 0.0;
-        assert!(!lu.factor(a.as_slice()));
+        assert!(!factor_dense(&mut lu, &a));
     }
 }

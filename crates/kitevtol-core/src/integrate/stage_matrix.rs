@@ -18,6 +18,17 @@ use super::block_lu::{BlockLu, nonzero_range};
 use super::lu::DenseLu;
 use nalgebra::{Matrix3, Vector3};
 
+/// Entry (r, c) of the reduced matrix d I − W_vv − W_vq/d (rows and columns counted from
+/// n_q) for W = `jac` (row-major n × n).
+#[inline]
+fn entry(n: usize, nq: usize, jac: &[f64], d: f64, inv_d: f64, r: usize, c: usize) -> f64 {
+    let mut w = jac[(nq + r) * n + nq + c];
+    if c < nq {
+        w += jac[(nq + r) * n + c] * inv_d;
+    }
+    if r == c { d - w } else { -w }
+}
+
 /// The factored stage matrix.
 #[derive(Debug, Clone)]
 pub(crate) struct StageMatrix {
@@ -31,6 +42,8 @@ pub(crate) struct StageMatrix {
     pub blocked: bool,
     /// The nonzero 3×3 blocks (i, j) of W[n_q.., ..n_q] / d in the block rows.
     wq_blocks: Vec<(usize, usize, Matrix3<f64>)>,
+    /// The same blocks on the nb × nb grid (`None` = zero), for the block factorisation.
+    wq_grid: Vec<Option<Matrix3<f64>>>,
     /// The scalar rows (from 3 nb on) of W[n_q.., ..n_q] / d, row-major ((n − n_q − 3 nb) × n_q).
     wq_rows: Vec<f64>,
     /// Columns [lo, hi) of each scalar row outside which it is exactly zero (a mechanical W
@@ -55,6 +68,7 @@ impl StageMatrix {
             block_lu: (nb > 0).then(|| BlockLu::new(nb, scalar_rows)),
             blocked: false,
             wq_blocks: Vec::with_capacity(nb * nb),
+            wq_grid: vec![None; nb * nb],
             wq_rows: vec![0.0; scalar_rows * nq],
             wq_range: vec![(0, nq); scalar_rows],
             rq: vec![0.0; nq],
@@ -65,32 +79,52 @@ impl StageMatrix {
     /// Builds and factors the matrix for W = `jac` (row-major n×n) and d = 1/(γh).
     /// Returns `false` when it is singular or not finite.
     pub fn factor(&mut self, jac: &[f64], d: f64, h: f64) -> bool {
-        let (n, nq) = (self.n, self.nq);
-        let m = n - nq;
         // Multiplications by 1/d = γh instead of a division per entry (2 300 per factorisation).
         let inv_d = 1.0 / d;
-        let a = self.lu.matrix_mut();
-        for (c, col) in a.chunks_exact_mut(m).enumerate() {
-            for (r, v) in col.iter_mut().enumerate() {
-                let mut w = jac[(nq + r) * n + nq + c];
-                if c < nq {
-                    w += jac[(nq + r) * n + c] * inv_d;
-                }
-                *v = -w;
-            }
-            col[c] += d;
-        }
         self.fill_wq(jac, inv_d);
         self.h = 0.0;
-        self.blocked = match &mut self.block_lu {
-            Some(b) => b.factor(self.lu.matrix_mut()),
-            None => false,
+        self.blocked = self.factor_blocks(jac, d, inv_d);
+        if !self.blocked {
+            self.fill_dense(jac, d, inv_d);
+            if !self.lu.factor() {
+                return false;
+            }
+        }
+        self.h = h;
+        true
+    }
+
+    /// The block factorisation straight from `jac` (zero blocks skipped); `false` if there is
+    /// none or it refused.
+    fn factor_blocks(&mut self, jac: &[f64], d: f64, inv_d: f64) -> bool {
+        let Some(mut lu) = self.block_lu.take() else {
+            return false;
         };
-        if self.blocked || self.lu.factor() {
-            self.h = h;
-            true
-        } else {
-            false
+        let (n, nq, nb) = (self.n, self.nq, self.nb);
+        let block = |i: usize, j: usize| {
+            let wv = Matrix3::from_fn(|r, c| jac[(nq + 3 * i + r) * n + nq + 3 * j + c]);
+            let wq = &self.wq_grid[i * nb + j];
+            if i != j && wq.is_none() && wv.iter().all(|v| *v == 0.0) {
+                return None;
+            }
+            let mut a = -(wq.map_or(wv, |q| wv + q));
+            if i == j {
+                a += Matrix3::from_diagonal_element(d);
+            }
+            Some(a)
+        };
+        let ok = lu.factor(block, |r, c| entry(n, nq, jac, d, inv_d, r, c));
+        self.block_lu = Some(lu);
+        ok
+    }
+
+    /// The reduced matrix, column-major, for the pivoting dense LU.
+    fn fill_dense(&mut self, jac: &[f64], d: f64, inv_d: f64) {
+        let (n, nq) = (self.n, self.nq);
+        for (c, col) in self.lu.matrix_mut().chunks_exact_mut(n - nq).enumerate() {
+            for (r, v) in col.iter_mut().enumerate() {
+                *v = entry(n, nq, jac, d, inv_d, r, c);
+            }
         }
     }
 
@@ -102,12 +136,12 @@ impl StageMatrix {
             return;
         }
         self.wq_blocks.clear();
-        for i in 0..nb {
-            for j in 0..nb {
-                let blk = Matrix3::from_fn(|r, c| jac[(nq + 3 * i + r) * n + 3 * j + c]);
-                if blk.iter().any(|v| *v != 0.0) {
-                    self.wq_blocks.push((i, j, blk * inv_d));
-                }
+        for (ij, cell) in self.wq_grid.iter_mut().enumerate() {
+            let (i, j) = (ij / nb, ij % nb);
+            let blk = Matrix3::from_fn(|r, c| jac[(nq + 3 * i + r) * n + 3 * j + c]);
+            *cell = blk.iter().any(|v| *v != 0.0).then(|| blk * inv_d);
+            if let Some(b) = cell {
+                self.wq_blocks.push((i, j, *b));
             }
         }
         for ((r, row), range) in self
@@ -194,6 +228,7 @@ mod tests {
             assert!(st.blocked, "h = {h}");
             let mut by_blocks = r.clone();
             st.solve(&mut by_blocks, d);
+            st.fill_dense(&jac, d, 1.0 / d);
             assert!(st.lu.factor());
             assert_eq!(st.lu.swaps(), 0, "h = {h}");
             st.blocked = false;

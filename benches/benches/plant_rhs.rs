@@ -1,7 +1,8 @@
 //! Right-hand side of the coupled plant (kite + KCU + tether + winch + drone) at the parked
 //! state, for 6 and 30 tether segments (target ≤ 0.5 µs for 6 segments), in uniform wind and
 //! in the default configuration's turbulent `WindField` (11 or 35 wind queries per call), and
-//! the plant's grouped finite-difference Jacobian.
+//! the plant's Jacobians: the element one the stiff integrator uses and the grouped
+//! finite differences (38 RHS calls) it replaced.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use kitevtol_core::SystemConfig;
@@ -34,6 +35,20 @@ fn bench_rhs(c: &mut Criterion) {
         c.bench_function(&format!("plant_jacobian_{segments}_segments"), |b| {
             b.iter(|| plant.jacobian(black_box(0.0), black_box(&x), &fx, &mut jac, &mut scratch))
         });
+        c.bench_function(
+            &format!("plant_grouped_jacobian_{segments}_segments"),
+            |b| {
+                b.iter(|| {
+                    plant.grouped_jacobian(
+                        black_box(0.0),
+                        black_box(&x),
+                        &fx,
+                        &mut jac,
+                        &mut scratch,
+                    )
+                })
+            },
+        );
     }
 }
 

@@ -153,7 +153,7 @@ impl Coloring {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::SystemConfig;
     use crate::integrate::{OdeSystem, forward_difference_jacobian};
@@ -167,7 +167,7 @@ mod tests {
         let mut fx = vec![0.0; n];
         p.rhs(t, x, &mut fx);
         let (mut a, mut b, mut s) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; 2 * n]);
-        let calls = p.jacobian(t, x, &fx, &mut a, &mut s);
+        let calls = p.grouped_jacobian(t, x, &fx, &mut a, &mut s);
         assert_eq!(calls, 38);
         forward_difference_jacobian(p, t, x, &fx, &mut b, &mut s);
         let diff = a
@@ -179,7 +179,7 @@ mod tests {
     }
 
     /// Moves every component away from equilibrium (deterministic pattern, ±0.3 m, ±0.3 m/s).
-    fn disturbed(x: &[f64]) -> Vec<f64> {
+    pub(crate) fn disturbed(x: &[f64]) -> Vec<f64> {
         x.iter()
             .enumerate()
             .map(|(i, v)| v + 0.05 * ((i * 7 % 13) as f64 - 6.0))

@@ -6,6 +6,7 @@
 
 pub mod attitude;
 pub mod drone;
+pub mod element_jacobian;
 pub mod equilibrium;
 pub mod ground;
 pub mod hanging;

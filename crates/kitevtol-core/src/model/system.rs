@@ -141,6 +141,24 @@ impl<W: Wind> Plant<W> {
         self.evaluate_with(&self.inputs, t, x, dx)
     }
 
+    /// Forward differences with column grouping by the tether's chain structure
+    /// ([`Coloring`]): 38 RHS calls for any number of segments instead of `dim()`; equal to
+    /// the dense forward differences (tested).
+    pub fn grouped_jacobian(
+        &self,
+        t: f64,
+        x: &[f64],
+        fx: &[f64],
+        jac: &mut [f64],
+        scratch: &mut [f64],
+    ) -> u64 {
+        let f = |xp: &[f64], fp: &mut [f64]| {
+            self.evaluate(t, xp, fp);
+        };
+        self.coloring
+            .jacobian(&self.params.layout, f, x, fx, jac, scratch)
+    }
+
     /// [`Plant::evaluate`] with other inputs.
     #[inline]
     pub fn evaluate_with(
@@ -326,14 +344,10 @@ impl<W: Wind> OdeSystem for Plant<W> {
         self.params.layout.vel(0)
     }
 
-    /// Forward differences with column grouping by the tether's chain structure
-    /// ([`Coloring`]): 38 RHS calls for any number of segments instead of `dim()`.
+    /// The element Jacobian ([`Plant::element_jacobian`]): 2 RHS calls plus the work of the
+    /// force elements.
     fn jacobian(&self, t: f64, x: &[f64], fx: &[f64], jac: &mut [f64], scratch: &mut [f64]) -> u64 {
-        let f = |xp: &[f64], fp: &mut [f64]| {
-            self.evaluate(t, xp, fp);
-        };
-        self.coloring
-            .jacobian(&self.params.layout, f, x, fx, jac, scratch)
+        self.element_jacobian(t, x, fx, jac, scratch)
     }
 }
 
@@ -394,7 +408,7 @@ mod tests {
     #[test]
     fn rhs_in_the_turbulent_wind_field_does_not_allocate() {
         // The simulator's plant: the default WindField (shear + Dryden turbulence) queried by
-        // every body, and the grouped Jacobian the stiff integrator calls.
+        // every body, and the element Jacobian the stiff integrator calls.
         let cfg = SystemConfig::default();
         let field = crate::wind::WindField::new(&cfg.wind, 10.0).unwrap();
         let params = PlantParams::new(&cfg, 6, PlantOptions::default()).unwrap();

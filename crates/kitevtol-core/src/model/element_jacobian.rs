@@ -1,0 +1,429 @@
+//! The plant's Jacobian ∂f/∂x assembled force element by force element, for the stiff
+//! integrator's W (a W-method keeps its order for any W; the closer W is to the true
+//! Jacobian, the fewer steps it takes).
+//!
+//! Every force of the right-hand side depends on the state of at most four points, so its
+//! derivative is a few 3×3 blocks:
+//! - **springs** (tether segments, bridle and kite springs, kite–drone link) analytically:
+//!   with d = p_b − p_a, ℓ = ‖d‖, u = d/ℓ, P = I − u uᵀ, Δv = v_b − v_a and tension T, the force
+//!   T u on end a has ∂/∂p_b = k u uᵀ + (c/ℓ) u (P Δv)ᵀ + (T/ℓ) P and ∂/∂v_b = c u uᵀ (the
+//!   opposite on end b and for the other end's columns; zero where a tension-only spring or
+//!   the link carries nothing);
+//! - **aerodynamics** (plates, KCU and drone drag), ground contact and the link's smoothed
+//!   ramp by forward differences of the element's own force function in its few inputs (a
+//!   plate's apparent wind and the three plate points), not of the whole right-hand side;
+//! - the **drum columns** θ_w, ω_w (rest lengths, particle masses, winch) by two forward
+//!   differences of the whole right-hand side, and the winch row's dependence on the first
+//!   segment's tension by the chain rule.
+//!
+//! Left out (small against 1/(γh) at the steps taken, measured in the tests): the spatial
+//! gradient of the wind (a gust changes over metres, a point moves by δ ≈ 1e-8 m) and the
+//! tether drag (a few N on 16 m segments: ∂F/∂v ≈ 0.4 N s/m against particle masses of 0.2 kg).
+//! It costs 2 right-hand sides plus the element work, against 38 right-hand sides for the
+//! grouped forward differences of [`super::jacobian`].
+
+use super::drone::drone_drag;
+use super::ground::ground_force;
+use super::kite::plate_forces;
+use super::link::link_force;
+use super::state::read3;
+use super::system::{MAX_POINTS, Plant};
+use super::tether::{segment_drag, spring_tension};
+use crate::frames::body_axes;
+use crate::integrate::{OdeSystem, fd_step};
+use crate::wind::Wind;
+use nalgebra::{Matrix3, Vector3};
+
+/// ∂(T u)/∂p_b and ∂(T u)/∂v_b of a spring-damper's force T u on its end a (the tension of
+/// [`super::tether::spring_tension`]), or `None` where it carries no force.
+#[allow(clippy::too_many_arguments)]
+fn spring_blocks(
+    pa: &Vector3<f64>,
+    pb: &Vector3<f64>,
+    va: &Vector3<f64>,
+    vb: &Vector3<f64>,
+    l0: f64,
+    k: f64,
+    c: f64,
+    tension_only: bool,
+) -> Option<(Matrix3<f64>, Matrix3<f64>)> {
+    let d = pb - pa;
+    let len = d.norm();
+    if len <= 0.0 {
+        return None;
+    }
+    let u = d / len;
+    let dv = vb - va;
+    let strain = len - l0;
+    let t = k * strain + c * u.dot(&dv);
+    if tension_only && (strain <= 0.0 || t <= 0.0) {
+        return None;
+    }
+    let uu = u * u.transpose();
+    let p = Matrix3::identity() - uu;
+    let kp = uu * k + u * (p * dv).transpose() * (c / len) + p * (t / len);
+    Some((kp, uu * c))
+}
+
+/// ∂f/∂y of a 3-vector function at y (forward differences, steps as in
+/// [`fd_step`]), given f0 = f(y).
+fn fd_block(
+    f: impl Fn(&Vector3<f64>) -> Vector3<f64>,
+    y: &Vector3<f64>,
+    f0: &Vector3<f64>,
+) -> Matrix3<f64> {
+    let mut m = Matrix3::zeros();
+    for c in 0..3 {
+        let mut yp = *y;
+        yp[c] += fd_step(y[c]);
+        let h = yp[c] - y[c];
+        m.set_column(c, &((f(&yp) - f0) / h));
+    }
+    m
+}
+
+/// Adds the 3×3 block `m` to the force rows of point `row` (the velocity rows before the
+/// division by the masses) in the columns from `col` on.
+fn add_block(jac: &mut [f64], n: usize, row: usize, col: usize, m: &Matrix3<f64>) {
+    for r in 0..3 {
+        let line = &mut jac[(row + r) * n + col..(row + r) * n + col + 3];
+        for (c, v) in line.iter_mut().enumerate() {
+            *v += m[(r, c)];
+        }
+    }
+}
+
+impl<W: Wind> Plant<W> {
+    /// Writes the element Jacobian at (t, x), given fx = f(t, x), into `jac` (row-major);
+    /// `scratch` holds 2n numbers. Returns the number of right-hand-side calls (2).
+    pub fn element_jacobian(
+        &self,
+        t: f64,
+        x: &[f64],
+        fx: &[f64],
+        jac: &mut [f64],
+        scratch: &mut [f64],
+    ) -> u64 {
+        let p = &self.params;
+        let lay = p.layout;
+        let (n, np, seg_n) = (lay.dim(), lay.points(), lay.segments);
+        let (th, om) = (lay.theta(), lay.omega());
+        jac.fill(0.0);
+        for i in 0..3 * np {
+            jac[i * n + lay.vel(0) + i] = 1.0;
+        }
+        // Force rows of point i start at vel(i); columns of point j at pos(j) and vel(j).
+        let pair =
+            |jac: &mut [f64], a: Option<usize>, b: usize, kp: &Matrix3<f64>, cv: &Matrix3<f64>| {
+                // Force on a: +T u (∂/∂p_b = kp, ∂/∂v_b = cv), on b: −T u.
+                add_block(jac, n, lay.vel(b), lay.pos(b), &-kp);
+                add_block(jac, n, lay.vel(b), lay.vel(b), &-cv);
+                if let Some(a) = a {
+                    add_block(jac, n, lay.vel(a), lay.pos(b), kp);
+                    add_block(jac, n, lay.vel(a), lay.vel(b), cv);
+                    add_block(jac, n, lay.vel(a), lay.pos(a), &-kp);
+                    add_block(jac, n, lay.vel(a), lay.vel(a), &-cv);
+                    add_block(jac, n, lay.vel(b), lay.pos(a), kp);
+                    add_block(jac, n, lay.vel(b), lay.vel(a), cv);
+                }
+            };
+        let l_t = p.drum_radius * x[th];
+        let seg = p.segment_length(l_t);
+        let (k_t, c_t) = (p.tether_stiffness / seg, p.tether_damping / seg);
+        let (mut pa, mut va) = (Vector3::zeros(), Vector3::zeros());
+        let mut winch_gradient = (Vector3::zeros(), Vector3::zeros());
+        for j in 0..seg_n {
+            let (pb, vb) = (read3(x, lay.pos(j)), read3(x, lay.vel(j)));
+            if let Some((kp, cv)) = spring_blocks(&pa, &pb, &va, &vb, seg, k_t, c_t, true) {
+                if j == 0 {
+                    // T u = (kp, cv) applied to the direction u: ∂T/∂p_b = uᵀ kp, ∂T/∂v_b = uᵀ cv.
+                    let u = pb.normalize();
+                    winch_gradient = (kp.transpose() * u, cv.transpose() * u);
+                }
+                pair(jac, j.checked_sub(1), j, &kp, &cv);
+            }
+            if p.options.aerodynamics {
+                self.drag_blocks(t, j, (&pa, &pb), (&va, &vb), jac);
+            }
+            (pa, va) = (pb, vb);
+        }
+        let k0 = lay.kcu();
+        let kp: [Vector3<f64>; 5] = std::array::from_fn(|i| read3(x, lay.pos(k0 + i)));
+        let kv: [Vector3<f64>; 5] = std::array::from_fn(|i| read3(x, lay.vel(k0 + i)));
+        for s in &p.springs {
+            let (a, b) = s.ends;
+            let blocks = spring_blocks(
+                &kp[a],
+                &kp[b],
+                &kv[a],
+                &kv[b],
+                s.rest_length,
+                s.stiffness,
+                s.damping,
+                false,
+            );
+            if let Some((k, c)) = blocks {
+                pair(jac, Some(k0 + a), k0 + b, &k, &c);
+            }
+        }
+        let d = lay.drone();
+        let (pd, vd) = (read3(x, lay.pos(d)), read3(x, lay.vel(d)));
+        if p.options.aerodynamics {
+            self.aero_blocks(t, &kp, &kv, &pd, &vd, jac);
+        }
+        if self.inputs.link_attached {
+            // Force on the kite top (local 2) f(p_K, p_D, v_K, v_D), the opposite on the drone.
+            let link = &p.options.link;
+            let f =
+                |pk: &Vector3<f64>, pdr: &Vector3<f64>, vk: &Vector3<f64>, vdr: &Vector3<f64>| {
+                    link_force(link, pk, pdr, vk, vdr).0
+                };
+            let f0 = f(&kp[2], &pd, &kv[2], &vd);
+            let top = k0 + 2;
+            let cols = [
+                (
+                    lay.pos(top),
+                    fd_block(|y| f(y, &pd, &kv[2], &vd), &kp[2], &f0),
+                ),
+                (
+                    lay.pos(d),
+                    fd_block(|y| f(&kp[2], y, &kv[2], &vd), &pd, &f0),
+                ),
+                (
+                    lay.vel(top),
+                    fd_block(|y| f(&kp[2], &pd, y, &vd), &kv[2], &f0),
+                ),
+                (
+                    lay.vel(d),
+                    fd_block(|y| f(&kp[2], &pd, &kv[2], y), &vd, &f0),
+                ),
+            ];
+            for (col, m) in &cols {
+                add_block(jac, n, lay.vel(top), *col, m);
+                add_block(jac, n, lay.vel(d), *col, &-m);
+            }
+        }
+        let mut mass = [0.0; MAX_POINTS];
+        p.masses(l_t, &mut mass);
+        for (i, &m) in mass[..np].iter().enumerate() {
+            let (pi, vi) = (read3(x, lay.pos(i)), read3(x, lay.vel(i)));
+            if pi.z < 0.0 {
+                let g = &p.options.ground;
+                let f0 = ground_force(g, m, &pi, &vi);
+                let dp = fd_block(|y| ground_force(g, m, y, &vi), &pi, &f0);
+                let dv = fd_block(|y| ground_force(g, m, &pi, y), &vi, &f0);
+                add_block(jac, n, lay.vel(i), lay.pos(i), &dp);
+                add_block(jac, n, lay.vel(i), lay.vel(i), &dv);
+            }
+        }
+        if let (Some(mast), true) = (&self.mast, self.inputs.mast_attached) {
+            for i in 0..5 {
+                let m = mass[k0 + i];
+                let (row, id) = (lay.vel(k0 + i), Matrix3::identity());
+                add_block(jac, n, row, lay.pos(k0 + i), &(id * (-mast.stiffness * m)));
+                add_block(jac, n, row, lay.vel(k0 + i), &(id * (-mast.damping * m)));
+            }
+        }
+        for (i, &m) in mass[..np].iter().enumerate() {
+            let inv = 1.0 / m;
+            for r in lay.vel(i)..lay.vel(i) + 3 {
+                jac[r * n..(r + 1) * n].iter_mut().for_each(|v| *v *= inv);
+            }
+        }
+        // Winch row: ω̇ depends on the first segment's tension (and on θ_w, ω_w below).
+        let omega = x[om];
+        let (p0, v0) = (read3(x, lay.pos(0)), read3(x, lay.vel(0)));
+        let zero = Vector3::zeros();
+        let tension = spring_tension(&zero, &p0, &zero, &v0, seg, k_t, c_t, true).0;
+        let acc = |tension: f64| {
+            self.winch()
+                .acceleration(&self.inputs.winch, omega, tension)
+        };
+        let dt = fd_step(tension);
+        let da_dt = (acc(tension + dt) - acc(tension)) / dt;
+        for c in 0..3 {
+            jac[om * n + lay.pos(0) + c] = da_dt * winch_gradient.0[c];
+            jac[om * n + lay.vel(0) + c] = da_dt * winch_gradient.1[c];
+        }
+        // θ_w and ω_w: one forward-difference column each.
+        let (xp, fp) = scratch.split_at_mut(n);
+        xp.copy_from_slice(x);
+        for j in [th, om] {
+            xp[j] = x[j] + fd_step(x[j]);
+            let dj = xp[j] - x[j];
+            self.rhs(t, xp, &mut fp[..n]);
+            xp[j] = x[j];
+            for r in 0..n {
+                jac[r * n + j] = (fp[r] - fx[r]) / dj;
+            }
+        }
+        2
+    }
+
+    /// The drag of tether segment j (from point j − 1, the winch for j = 0, to point j), half
+    /// on each end, against the segment vector p_b − p_a (its length and direction) and the
+    /// end velocities (through the apparent wind v_w(mid) − ½ (v_a + v_b)).
+    fn drag_blocks(
+        &self,
+        t: f64,
+        j: usize,
+        (pa, pb): (&Vector3<f64>, &Vector3<f64>),
+        (va, vb): (&Vector3<f64>, &Vector3<f64>),
+        jac: &mut [f64],
+    ) {
+        let p = &self.params;
+        let lay = p.layout;
+        let n = lay.dim();
+        let rho_cd_d = p.air_density * p.tether_drag_coefficient * p.tether_diameter;
+        let v_app = self.wind.velocity(&(0.5 * (pa + pb)), t) - 0.5 * (va + vb);
+        let half = |d: &Vector3<f64>, v: &Vector3<f64>| {
+            let len = d.norm();
+            segment_drag(rho_cd_d, len, &(d / len), v) * 0.5
+        };
+        let d = pb - pa;
+        let f0 = half(&d, &v_app);
+        let dd = fd_block(|y| half(y, &v_app), &d, &f0);
+        let dv = fd_block(|y| half(&d, y), &v_app, &f0) * -0.5;
+        // (point, sign of its position in p_b − p_a); the winch end (j = 0) is fixed.
+        let both = [(j, 1.0), (j.wrapping_sub(1), -1.0)];
+        let ends = &both[..if j > 0 { 2 } else { 1 }];
+        for &(row, _) in ends {
+            for &(col, sign) in ends {
+                add_block(jac, n, lay.vel(row), lay.pos(col), &(dd * sign));
+                add_block(jac, n, lay.vel(row), lay.vel(col), &dv);
+            }
+        }
+    }
+
+    /// The plates' forces on B, C, D against the apparent winds (velocity columns) and the
+    /// three plate points (position columns, through the body axes), and the KCU and drone
+    /// drag against their velocities; the wind itself is held.
+    fn aero_blocks(
+        &self,
+        t: f64,
+        kp: &[Vector3<f64>; 5],
+        kv: &[Vector3<f64>; 5],
+        pd: &Vector3<f64>,
+        vd: &Vector3<f64>,
+        jac: &mut [f64],
+    ) {
+        let p = &self.params;
+        let lay = p.layout;
+        let n = lay.dim();
+        let k0 = lay.kcu();
+        let va3: [Vector3<f64>; 3] =
+            std::array::from_fn(|i| self.wind.velocity(&kp[2 + i], t) - kv[2 + i]);
+        let forces = |pts: &[Vector3<f64>; 3], va: &[Vector3<f64>; 3]| {
+            let axes = body_axes(&pts[0], &pts[2], &pts[1]);
+            let f = plate_forces(
+                &p.polar,
+                p.air_density,
+                p.area,
+                p.side_fraction,
+                [p.alpha_zero, p.alpha_zero_tip],
+                p.max_steering,
+                &axes,
+                va,
+                &self.inputs.kite,
+            );
+            f.forces
+        };
+        let pts = [kp[2], kp[3], kp[4]];
+        let f0 = forces(&pts, &va3);
+        for j in 0..3 {
+            for c in 0..3 {
+                let (mut va, mut pp) = (va3, pts);
+                va[j][c] += fd_step(va3[j][c]);
+                let hv = va[j][c] - va3[j][c];
+                pp[j][c] += fd_step(pts[j][c]);
+                let hp = pp[j][c] - pts[j][c];
+                let (fv, fp) = (forces(&pts, &va), forces(&pp, &va3));
+                for i in 0..3 {
+                    let row = lay.vel(k0 + 2 + i);
+                    for r in 0..3 {
+                        // v_a = v_w − v: ∂F/∂v = −∂F/∂v_a.
+                        jac[(row + r) * n + lay.vel(k0 + 2 + j) + c] -= (fv[i][r] - f0[i][r]) / hv;
+                        jac[(row + r) * n + lay.pos(k0 + 2 + j) + c] += (fp[i][r] - f0[i][r]) / hp;
+                    }
+                }
+            }
+        }
+        let drag = |area: f64, point: usize, pos: &Vector3<f64>, vel: &Vector3<f64>| {
+            let va = self.wind.velocity(pos, t) - vel;
+            let f = |y: &Vector3<f64>| drone_drag(p.air_density, area, y);
+            let m = fd_block(f, &va, &f(&va));
+            (lay.vel(point), -m)
+        };
+        for (row, m) in [
+            drag(p.options.kcu_drag_area, k0, &kp[0], &kv[0]),
+            drag(p.options.drone_drag_area, lay.drone(), pd, vd),
+        ] {
+            add_block(jac, n, row, row, &m);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::SystemConfig;
+    use crate::integrate::OdeSystem;
+    use crate::model::jacobian::tests::disturbed;
+    use crate::model::{Plant, PlantOptions, PlantParams, WinchInput, parked_state};
+    use crate::wind::{UniformWind, Wind, WindField};
+    use nalgebra::Vector3;
+
+    /// The largest |element − grouped forward differences| of an entry, in units of
+    /// 1e-4 × the largest |entry| of its row plus an absolute `floor` (so ≤ 1 passes).
+    fn worst<W: Wind>(p: &Plant<W>, t: f64, x: &[f64], floor: f64) -> f64 {
+        let n = p.dim();
+        let mut fx = vec![0.0; n];
+        p.rhs(t, x, &mut fx);
+        let (mut a, mut b, mut s) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; 2 * n]);
+        assert_eq!(p.element_jacobian(t, x, &fx, &mut a, &mut s), 2);
+        p.grouped_jacobian(t, x, &fx, &mut b, &mut s);
+        let mut worst = 0.0f64;
+        for (ra, rb) in a.chunks_exact(n).zip(b.chunks_exact(n)) {
+            let scale = rb.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for (u, v) in ra.iter().zip(rb) {
+                let d = (u - v).abs();
+                if d > 0.0 {
+                    worst = worst.max(d / (1e-4 * scale + floor));
+                }
+            }
+        }
+        worst
+    }
+
+    /// Against the grouped forward differences of the whole right-hand side: in uniform wind
+    /// every entry agrees to 2e-4 of its row's largest entry (forward-difference truncation
+    /// and rounding; measured ≤ 1.9e-4), parked and away from equilibrium with the link
+    /// pulling, the drone in the ground, slack segments, reel-out and steering, for 6 and 30
+    /// segments. In turbulence the omitted wind gradient adds up to ~1.3 (1/s², on slack
+    /// tether particles whose only force is drag), so there the bound is 1e-4 of the row
+    /// plus 3: tiny against the stage matrix's diagonal 1/(γh) ≥ 100 1/s at the steps taken.
+    #[test]
+    fn element_jacobian_matches_forward_differences() {
+        let cfg = SystemConfig::default();
+        for n in [6, 30] {
+            let params = PlantParams::new(&cfg, n, PlantOptions::default()).unwrap();
+            let mut p = Plant::new(params, UniformWind(Vector3::new(10.0, 0.0, 0.0)));
+            let x0 = parked_state(&p, 100.0).unwrap().state;
+            let w = worst(&p, 0.0, &x0, 0.0);
+            assert!(w < 2.0, "{n} segments, parked: {w}");
+            p.inputs.link_attached = true;
+            p.inputs.thrust = Vector3::new(0.0, 0.0, 500.0);
+            p.inputs.winch = WinchInput::Speed(1.0);
+            p.inputs.kite.steering = 0.3;
+            let mut x = disturbed(&x0);
+            let lay = p.layout();
+            x[lay.pos(lay.drone()) + 2] = -0.05;
+            let w = worst(&p, 0.4, &x, 0.0);
+            assert!(w < 2.0, "{n} segments, disturbed: {w}");
+            let field = WindField::new(&cfg.wind, 10.0).unwrap();
+            let mut q = Plant::new(p.params.clone(), field);
+            q.inputs = p.inputs;
+            let w = worst(&q, 3.0, &x, 3.0);
+            assert!(w < 1.0, "{n} segments, turbulence: {w}");
+        }
+    }
+}

@@ -12,21 +12,22 @@
 //! - **aerodynamics** (plates, KCU and drone drag), ground contact and the link's smoothed
 //!   ramp by forward differences of the element's own force function in its few inputs (a
 //!   plate's apparent wind and the three plate points), not of the whole right-hand side;
-//! - the **drum columns** θ_w, ω_w (rest lengths, particle masses, winch) by two forward
-//!   differences of the whole right-hand side, and the winch row's dependence on the first
-//!   segment's tension by the chain rule.
+//! - the **drum**: the θ_w column (rest lengths, particle masses) by one forward difference
+//!   of the whole right-hand side; θ̇_w = ω_w, and ω̇_w against ω_w and (by the chain rule
+//!   through the first segment's tension) against the first particle, by differences of the
+//!   winch model.
 //!
 //! Left out (small against 1/(γh) at the steps taken, measured in the tests): the spatial
 //! gradient of the wind (a gust changes over metres, a point moves by δ ≈ 1e-8 m) and the
 //! tether drag (a few N on 16 m segments: ∂F/∂v ≈ 0.4 N s/m against particle masses of 0.2 kg).
-//! It costs 2 right-hand sides plus the element work, against 38 right-hand sides for the
+//! It costs 1 right-hand side plus the element work, against 38 right-hand sides for the
 //! grouped forward differences of [`super::jacobian`].
 
 use super::drone::drone_drag;
 use super::ground::ground_force;
-use super::kite::plate_forces;
+use super::kite::plate_force;
 use super::link::link_force;
-use super::state::read3;
+use super::state::{StateLayout, read3};
 use super::system::{MAX_POINTS, Plant};
 use super::tether::{segment_drag, spring_tension};
 use crate::frames::body_axes;
@@ -82,20 +83,49 @@ fn fd_block(
     m
 }
 
-/// Adds the 3×3 block `m` to the force rows of point `row` (the velocity rows before the
-/// division by the masses) in the columns from `col` on.
-fn add_block(jac: &mut [f64], n: usize, row: usize, col: usize, m: &Matrix3<f64>) {
-    for r in 0..3 {
-        let line = &mut jac[(row + r) * n + col..(row + r) * n + col + 3];
-        for (c, v) in line.iter_mut().enumerate() {
-            *v += m[(r, c)];
+/// The acceleration rows of a row-major Jacobian, filled with force derivatives: a force
+/// block on point i is divided by its mass m_i as it is added.
+struct Rows<'a> {
+    jac: &'a mut [f64],
+    n: usize,
+    lay: StateLayout,
+    inv_mass: [f64; MAX_POINTS],
+}
+
+impl Rows<'_> {
+    /// Adds ∂F_i/∂y = `m` (y the 3 states from column `col`) to the rows of point i.
+    fn add(&mut self, i: usize, col: usize, m: &Matrix3<f64>) {
+        let (n, row, s) = (self.n, self.lay.vel(i), self.inv_mass[i]);
+        for r in 0..3 {
+            let line = &mut self.jac[(row + r) * n + col..(row + r) * n + col + 3];
+            for (c, v) in line.iter_mut().enumerate() {
+                *v += s * m[(r, c)];
+            }
+        }
+    }
+
+    /// A spring-like element between points a (`None`: the fixed winch end) and b, with
+    /// ∂F_a/∂p_b = `kp`, ∂F_a/∂v_b = `cv` and F_b = −F_a, both depending on p_b − p_a and
+    /// v_b − v_a only.
+    fn pair(&mut self, a: Option<usize>, b: usize, kp: &Matrix3<f64>, cv: &Matrix3<f64>) {
+        let lay = self.lay;
+        self.add(b, lay.pos(b), &-kp);
+        self.add(b, lay.vel(b), &-cv);
+        if let Some(a) = a {
+            self.add(a, lay.pos(b), kp);
+            self.add(a, lay.vel(b), cv);
+            self.add(a, lay.pos(a), &-kp);
+            self.add(a, lay.vel(a), &-cv);
+            self.add(b, lay.pos(a), kp);
+            self.add(b, lay.vel(a), cv);
         }
     }
 }
 
 impl<W: Wind> Plant<W> {
     /// Writes the element Jacobian at (t, x), given fx = f(t, x), into `jac` (row-major);
-    /// `scratch` holds 2n numbers. Returns the number of right-hand-side calls (2).
+    /// `scratch` holds 2n numbers. Returns the number of right-hand-side calls (1, for the
+    /// θ_w column).
     pub fn element_jacobian(
         &self,
         t: f64,
@@ -106,33 +136,26 @@ impl<W: Wind> Plant<W> {
     ) -> u64 {
         let p = &self.params;
         let lay = p.layout;
-        let (n, np, seg_n) = (lay.dim(), lay.points(), lay.segments);
+        let (n, np) = (lay.dim(), lay.points());
         let (th, om) = (lay.theta(), lay.omega());
         jac.fill(0.0);
         for i in 0..3 * np {
             jac[i * n + lay.vel(0) + i] = 1.0;
         }
-        // Force rows of point i start at vel(i); columns of point j at pos(j) and vel(j).
-        let pair =
-            |jac: &mut [f64], a: Option<usize>, b: usize, kp: &Matrix3<f64>, cv: &Matrix3<f64>| {
-                // Force on a: +T u (∂/∂p_b = kp, ∂/∂v_b = cv), on b: −T u.
-                add_block(jac, n, lay.vel(b), lay.pos(b), &-kp);
-                add_block(jac, n, lay.vel(b), lay.vel(b), &-cv);
-                if let Some(a) = a {
-                    add_block(jac, n, lay.vel(a), lay.pos(b), kp);
-                    add_block(jac, n, lay.vel(a), lay.vel(b), cv);
-                    add_block(jac, n, lay.vel(a), lay.pos(a), &-kp);
-                    add_block(jac, n, lay.vel(a), lay.vel(a), &-cv);
-                    add_block(jac, n, lay.vel(b), lay.pos(a), kp);
-                    add_block(jac, n, lay.vel(b), lay.vel(a), cv);
-                }
-            };
         let l_t = p.drum_radius * x[th];
+        let mut mass = [0.0; MAX_POINTS];
+        p.masses(l_t, &mut mass);
+        let mut rows = Rows {
+            jac,
+            n,
+            lay,
+            inv_mass: mass.map(|m| if m > 0.0 { 1.0 / m } else { 0.0 }),
+        };
         let seg = p.segment_length(l_t);
         let (k_t, c_t) = (p.tether_stiffness / seg, p.tether_damping / seg);
         let (mut pa, mut va) = (Vector3::zeros(), Vector3::zeros());
         let mut winch_gradient = (Vector3::zeros(), Vector3::zeros());
-        for j in 0..seg_n {
+        for j in 0..lay.segments {
             let (pb, vb) = (read3(x, lay.pos(j)), read3(x, lay.vel(j)));
             if let Some((kp, cv)) = spring_blocks(&pa, &pb, &va, &vb, seg, k_t, c_t, true) {
                 if j == 0 {
@@ -140,10 +163,10 @@ impl<W: Wind> Plant<W> {
                     let u = pb.normalize();
                     winch_gradient = (kp.transpose() * u, cv.transpose() * u);
                 }
-                pair(jac, j.checked_sub(1), j, &kp, &cv);
+                rows.pair(j.checked_sub(1), j, &kp, &cv);
             }
             if p.options.aerodynamics {
-                self.drag_blocks(t, j, (&pa, &pb), (&va, &vb), jac);
+                self.drag_blocks(t, j, (&pa, &pb), (&va, &vb), &mut rows);
             }
             (pa, va) = (pb, vb);
         }
@@ -152,24 +175,16 @@ impl<W: Wind> Plant<W> {
         let kv: [Vector3<f64>; 5] = std::array::from_fn(|i| read3(x, lay.vel(k0 + i)));
         for s in &p.springs {
             let (a, b) = s.ends;
-            let blocks = spring_blocks(
-                &kp[a],
-                &kp[b],
-                &kv[a],
-                &kv[b],
-                s.rest_length,
-                s.stiffness,
-                s.damping,
-                false,
-            );
-            if let Some((k, c)) = blocks {
-                pair(jac, Some(k0 + a), k0 + b, &k, &c);
+            let (ka, kb, va, vb) = (&kp[a], &kp[b], &kv[a], &kv[b]);
+            let (l0, k, c) = (s.rest_length, s.stiffness, s.damping);
+            if let Some((kpb, cvb)) = spring_blocks(ka, kb, va, vb, l0, k, c, false) {
+                rows.pair(Some(k0 + a), k0 + b, &kpb, &cvb);
             }
         }
         let d = lay.drone();
         let (pd, vd) = (read3(x, lay.pos(d)), read3(x, lay.vel(d)));
         if p.options.aerodynamics {
-            self.aero_blocks(t, &kp, &kv, &pd, &vd, jac);
+            self.aero_blocks(t, &kp, &kv, &pd, &vd, &mut rows);
         }
         if self.inputs.link_attached {
             // Force on the kite top (local 2) f(p_K, p_D, v_K, v_D), the opposite on the drone.
@@ -199,65 +214,63 @@ impl<W: Wind> Plant<W> {
                 ),
             ];
             for (col, m) in &cols {
-                add_block(jac, n, lay.vel(top), *col, m);
-                add_block(jac, n, lay.vel(d), *col, &-m);
+                rows.add(top, *col, m);
+                rows.add(d, *col, &-m);
             }
         }
-        let mut mass = [0.0; MAX_POINTS];
-        p.masses(l_t, &mut mass);
         for (i, &m) in mass[..np].iter().enumerate() {
             let (pi, vi) = (read3(x, lay.pos(i)), read3(x, lay.vel(i)));
             if pi.z < 0.0 {
                 let g = &p.options.ground;
                 let f0 = ground_force(g, m, &pi, &vi);
-                let dp = fd_block(|y| ground_force(g, m, y, &vi), &pi, &f0);
-                let dv = fd_block(|y| ground_force(g, m, &pi, y), &vi, &f0);
-                add_block(jac, n, lay.vel(i), lay.pos(i), &dp);
-                add_block(jac, n, lay.vel(i), lay.vel(i), &dv);
+                rows.add(
+                    i,
+                    lay.pos(i),
+                    &fd_block(|y| ground_force(g, m, y, &vi), &pi, &f0),
+                );
+                rows.add(
+                    i,
+                    lay.vel(i),
+                    &fd_block(|y| ground_force(g, m, &pi, y), &vi, &f0),
+                );
             }
         }
         if let (Some(mast), true) = (&self.mast, self.inputs.mast_attached) {
-            for i in 0..5 {
-                let m = mass[k0 + i];
-                let (row, id) = (lay.vel(k0 + i), Matrix3::identity());
-                add_block(jac, n, row, lay.pos(k0 + i), &(id * (-mast.stiffness * m)));
-                add_block(jac, n, row, lay.vel(k0 + i), &(id * (-mast.damping * m)));
+            let id = Matrix3::<f64>::identity();
+            for (i, m) in mass.iter().enumerate().skip(k0).take(5) {
+                rows.add(i, lay.pos(i), &(id * (-mast.stiffness * m)));
+                rows.add(i, lay.vel(i), &(id * (-mast.damping * m)));
             }
         }
-        for (i, &m) in mass[..np].iter().enumerate() {
-            let inv = 1.0 / m;
-            for r in lay.vel(i)..lay.vel(i) + 3 {
-                jac[r * n..(r + 1) * n].iter_mut().for_each(|v| *v *= inv);
-            }
-        }
-        // Winch row: ω̇ depends on the first segment's tension (and on θ_w, ω_w below).
+        // Drum rows: θ̇_w = ω_w; ω̇_w depends on ω_w and on the first segment's tension.
         let omega = x[om];
         let (p0, v0) = (read3(x, lay.pos(0)), read3(x, lay.vel(0)));
         let zero = Vector3::zeros();
         let tension = spring_tension(&zero, &p0, &zero, &v0, seg, k_t, c_t, true).0;
-        let acc = |tension: f64| {
+        let acc = |omega: f64, tension: f64| {
             self.winch()
                 .acceleration(&self.inputs.winch, omega, tension)
         };
-        let dt = fd_step(tension);
-        let da_dt = (acc(tension + dt) - acc(tension)) / dt;
+        let a0 = acc(omega, tension);
+        let (dt, dw) = (fd_step(tension), fd_step(omega));
+        let da_dt = (acc(omega, tension + dt) - a0) / dt;
+        let jac = rows.jac;
         for c in 0..3 {
             jac[om * n + lay.pos(0) + c] = da_dt * winch_gradient.0[c];
             jac[om * n + lay.vel(0) + c] = da_dt * winch_gradient.1[c];
         }
-        // θ_w and ω_w: one forward-difference column each.
+        jac[th * n + om] = 1.0;
+        jac[om * n + om] = (acc(omega + dw, tension) - a0) / dw;
+        // θ_w (rest lengths and particle masses): one forward-difference column.
         let (xp, fp) = scratch.split_at_mut(n);
         xp.copy_from_slice(x);
-        for j in [th, om] {
-            xp[j] = x[j] + fd_step(x[j]);
-            let dj = xp[j] - x[j];
-            self.rhs(t, xp, &mut fp[..n]);
-            xp[j] = x[j];
-            for r in 0..n {
-                jac[r * n + j] = (fp[r] - fx[r]) / dj;
-            }
+        xp[th] = x[th] + fd_step(x[th]);
+        let dj = xp[th] - x[th];
+        self.rhs(t, xp, &mut fp[..n]);
+        for r in 0..n {
+            jac[r * n + th] = (fp[r] - fx[r]) / dj;
         }
-        2
+        1
     }
 
     /// The drag of tether segment j (from point j − 1, the winch for j = 0, to point j), half
@@ -269,11 +282,10 @@ impl<W: Wind> Plant<W> {
         j: usize,
         (pa, pb): (&Vector3<f64>, &Vector3<f64>),
         (va, vb): (&Vector3<f64>, &Vector3<f64>),
-        jac: &mut [f64],
+        rows: &mut Rows,
     ) {
         let p = &self.params;
         let lay = p.layout;
-        let n = lay.dim();
         let rho_cd_d = p.air_density * p.tether_drag_coefficient * p.tether_diameter;
         let v_app = self.wind.velocity(&(0.5 * (pa + pb)), t) - 0.5 * (va + vb);
         let half = |d: &Vector3<f64>, v: &Vector3<f64>| {
@@ -289,15 +301,15 @@ impl<W: Wind> Plant<W> {
         let ends = &both[..if j > 0 { 2 } else { 1 }];
         for &(row, _) in ends {
             for &(col, sign) in ends {
-                add_block(jac, n, lay.vel(row), lay.pos(col), &(dd * sign));
-                add_block(jac, n, lay.vel(row), lay.vel(col), &dv);
+                rows.add(row, lay.pos(col), &(dd * sign));
+                rows.add(row, lay.vel(col), &dv);
             }
         }
     }
 
-    /// The plates' forces on B, C, D against the apparent winds (velocity columns) and the
-    /// three plate points (position columns, through the body axes), and the KCU and drone
-    /// drag against their velocities; the wind itself is held.
+    /// The plates' forces on B, C, D against the apparent winds (velocity columns, each plate
+    /// alone) and the three plate points (position columns, through the body axes), and the
+    /// KCU and drone drag against their velocities; the wind itself is held.
     fn aero_blocks(
         &self,
         t: f64,
@@ -305,61 +317,62 @@ impl<W: Wind> Plant<W> {
         kv: &[Vector3<f64>; 5],
         pd: &Vector3<f64>,
         vd: &Vector3<f64>,
-        jac: &mut [f64],
+        rows: &mut Rows,
     ) {
         let p = &self.params;
         let lay = p.layout;
-        let n = lay.dim();
         let k0 = lay.kcu();
         let va3: [Vector3<f64>; 3] =
             std::array::from_fn(|i| self.wind.velocity(&kp[2 + i], t) - kv[2 + i]);
-        let forces = |pts: &[Vector3<f64>; 3], va: &[Vector3<f64>; 3]| {
-            let axes = body_axes(&pts[0], &pts[2], &pts[1]);
-            let f = plate_forces(
-                &p.polar,
-                p.air_density,
-                p.area,
-                p.side_fraction,
-                [p.alpha_zero, p.alpha_zero_tip],
+        let plate = |i: usize, axes: &[Vector3<f64>; 3], v: &Vector3<f64>| {
+            let (pol, rho, a, r) = (&p.polar, p.air_density, p.area, p.side_fraction);
+            let z0 = [p.alpha_zero, p.alpha_zero_tip];
+            plate_force(
+                i,
+                pol,
+                rho,
+                a,
+                r,
+                z0,
                 p.max_steering,
-                &axes,
-                va,
+                axes,
+                v,
                 &self.inputs.kite,
-            );
-            f.forces
+            )
+            .0
         };
+        // Body axes from B (top), D (left), C (right).
+        let axes_of = |pts: &[Vector3<f64>; 3]| body_axes(&pts[0], &pts[2], &pts[1]);
         let pts = [kp[2], kp[3], kp[4]];
-        let f0 = forces(&pts, &va3);
+        let axes = axes_of(&pts);
+        let f0: [Vector3<f64>; 3] = std::array::from_fn(|i| plate(i, &axes, &va3[i]));
+        for i in 0..3 {
+            // v_a = v_w − v: ∂F/∂v = −∂F/∂v_a.
+            let m = fd_block(|y| plate(i, &axes, y), &va3[i], &f0[i]);
+            rows.add(k0 + 2 + i, lay.vel(k0 + 2 + i), &-m);
+        }
         for j in 0..3 {
+            let mut cols = [Matrix3::zeros(); 3];
             for c in 0..3 {
-                let (mut va, mut pp) = (va3, pts);
-                va[j][c] += fd_step(va3[j][c]);
-                let hv = va[j][c] - va3[j][c];
+                let mut pp = pts;
                 pp[j][c] += fd_step(pts[j][c]);
-                let hp = pp[j][c] - pts[j][c];
-                let (fv, fp) = (forces(&pts, &va), forces(&pp, &va3));
-                for i in 0..3 {
-                    let row = lay.vel(k0 + 2 + i);
-                    for r in 0..3 {
-                        // v_a = v_w − v: ∂F/∂v = −∂F/∂v_a.
-                        jac[(row + r) * n + lay.vel(k0 + 2 + j) + c] -= (fv[i][r] - f0[i][r]) / hv;
-                        jac[(row + r) * n + lay.pos(k0 + 2 + j) + c] += (fp[i][r] - f0[i][r]) / hp;
-                    }
+                let h = pp[j][c] - pts[j][c];
+                let ax = axes_of(&pp);
+                for (i, col) in cols.iter_mut().enumerate() {
+                    col.set_column(c, &((plate(i, &ax, &va3[i]) - f0[i]) / h));
                 }
             }
+            for (i, m) in cols.iter().enumerate() {
+                rows.add(k0 + 2 + i, lay.pos(k0 + 2 + j), m);
+            }
         }
-        let drag = |area: f64, point: usize, pos: &Vector3<f64>, vel: &Vector3<f64>| {
+        let mut drag = |area: f64, point: usize, pos: &Vector3<f64>, vel: &Vector3<f64>| {
             let va = self.wind.velocity(pos, t) - vel;
             let f = |y: &Vector3<f64>| drone_drag(p.air_density, area, y);
-            let m = fd_block(f, &va, &f(&va));
-            (lay.vel(point), -m)
+            rows.add(point, lay.vel(point), &-fd_block(f, &va, &f(&va)));
         };
-        for (row, m) in [
-            drag(p.options.kcu_drag_area, k0, &kp[0], &kv[0]),
-            drag(p.options.drone_drag_area, lay.drone(), pd, vd),
-        ] {
-            add_block(jac, n, row, row, &m);
-        }
+        drag(p.options.kcu_drag_area, k0, &kp[0], &kv[0]);
+        drag(p.options.drone_drag_area, lay.drone(), pd, vd);
     }
 }
 
@@ -379,7 +392,7 @@ mod tests {
         let mut fx = vec![0.0; n];
         p.rhs(t, x, &mut fx);
         let (mut a, mut b, mut s) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; 2 * n]);
-        assert_eq!(p.element_jacobian(t, x, &fx, &mut a, &mut s), 2);
+        assert_eq!(p.element_jacobian(t, x, &fx, &mut a, &mut s), 1);
         p.grouped_jacobian(t, x, &fx, &mut b, &mut s);
         let mut worst = 0.0f64;
         for (ra, rb) in a.chunks_exact(n).zip(b.chunks_exact(n)) {

@@ -168,33 +168,65 @@ pub fn plate_forces(
     va: &[Vector3<f64>; 3],
     controls: &KiteControls,
 ) -> PlateForces {
+    let plate = |i: usize| {
+        plate_force(
+            i,
+            polar,
+            rho,
+            area,
+            side_fraction,
+            alpha_zero,
+            max_steering,
+            axes,
+            &va[i],
+            controls,
+        )
+    };
+    let ((fb, ab), (fc, ac), (fd, ad)) = (plate(0), plate(1), plate(2));
+    PlateForces {
+        forces: [fb, fc, fd],
+        alpha: [ab, ac, ad],
+    }
+}
+
+/// Force [N] and angle of attack [rad] of one plate of [`plate_forces`]: 0 = top (B),
+/// 1 = right (C), 2 = left (D), in the apparent wind `v` at it.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub fn plate_force(
+    plate: usize,
+    polar: &Polar,
+    rho: f64,
+    area: f64,
+    side_fraction: f64,
+    alpha_zero: [f64; 2],
+    max_steering: f64,
+    axes: &[Vector3<f64>; 3],
+    v: &Vector3<f64>,
+    controls: &KiteControls,
+) -> (Vector3<f64>, f64) {
     let [x, y, z] = axes;
     let k_drag = 1.0 - side_fraction;
-    let steer = controls.steering.clamp(-1.0, 1.0) * max_steering;
     let q = 0.5 * rho;
-    // Top plate: flow in the x-z plane.
-    let vb = va[0];
-    let (bx, bz) = (vb.dot(x), vb.dot(z));
-    let alpha_b = wrap((-bz).atan2(-bx) + alpha_zero[0] - controls.depower);
-    let vxz2 = bx * bx + bz * bz;
-    let lift_b = unit_or_zero(vb.cross(y)) * (q * vxz2 * area * polar.cl(alpha_b));
-    let drag_b = vb * (q * k_drag * vb.norm() * area * polar.cd(alpha_b));
-    let side = |v: &Vector3<f64>, sign: f64| {
-        let (vx, vy) = (v.dot(x), v.dot(y));
-        let alpha = wrap((sign * vy).atan2(-vx) + alpha_zero[1] + sign * steer);
-        let vxy2 = vx * vx + vy * vy;
-        let a_side = side_fraction * area;
-        let lift_dir = unit_or_zero(v.cross(z)) * sign;
-        let lift = lift_dir * (q * vxy2 * a_side * polar.cl(alpha));
-        let drag = v * (q * k_drag * v.norm() * a_side * polar.cd(alpha));
-        (lift + drag, alpha)
-    };
-    let (fc, alpha_c) = side(&va[1], 1.0);
-    let (fd, alpha_d) = side(&va[2], -1.0);
-    PlateForces {
-        forces: [lift_b + drag_b, fc, fd],
-        alpha: [alpha_b, alpha_c, alpha_d],
+    if plate == 0 {
+        // Top plate: flow in the x-z plane.
+        let (bx, bz) = (v.dot(x), v.dot(z));
+        let alpha = wrap((-bz).atan2(-bx) + alpha_zero[0] - controls.depower);
+        let vxz2 = bx * bx + bz * bz;
+        let lift = unit_or_zero(v.cross(y)) * (q * vxz2 * area * polar.cl(alpha));
+        let drag = v * (q * k_drag * v.norm() * area * polar.cd(alpha));
+        return (lift + drag, alpha);
     }
+    let sign = if plate == 1 { 1.0 } else { -1.0 };
+    let steer = controls.steering.clamp(-1.0, 1.0) * max_steering;
+    let (vx, vy) = (v.dot(x), v.dot(y));
+    let alpha = wrap((sign * vy).atan2(-vx) + alpha_zero[1] + sign * steer);
+    let vxy2 = vx * vx + vy * vy;
+    let a_side = side_fraction * area;
+    let lift_dir = unit_or_zero(v.cross(z)) * sign;
+    let lift = lift_dir * (q * vxy2 * a_side * polar.cl(alpha));
+    let drag = v * (q * k_drag * v.norm() * a_side * polar.cd(alpha));
+    (lift + drag, alpha)
 }
 
 #[cfg(test)]

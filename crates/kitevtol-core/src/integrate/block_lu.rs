@@ -86,10 +86,15 @@ impl BlockLu {
         entry: impl Fn(usize, usize) -> f64,
     ) -> bool {
         let (nb, nz) = (self.nb, self.nz);
-        for (ij, (blk, nzero)) in self.blocks.iter_mut().zip(&mut self.nonzero).enumerate() {
-            let b = block(ij / nb, ij % nb);
-            *nzero = b.is_some();
-            *blk = b.unwrap_or_else(Matrix3::zeros);
+        // A zero block is only marked: its storage is written when fill-in reaches it.
+        for i in 0..nb {
+            for j in 0..nb {
+                let b = block(i, j);
+                self.nonzero[i * nb + j] = b.is_some();
+                if let Some(b) = b {
+                    self.blocks[i * nb + j] = b;
+                }
+            }
         }
         for k in 0..nb {
             let Some(inv) = self.blocks[k * nb + k].try_inverse() else {
@@ -111,9 +116,14 @@ impl BlockLu {
                 self.blocks[i * nb + k] = l;
                 for j in k + 1..nb {
                     if self.nonzero[k * nb + j] {
-                        let ukj = self.blocks[k * nb + j];
-                        self.blocks[i * nb + j] -= l * ukj;
-                        self.nonzero[i * nb + j] = true;
+                        let update = l * self.blocks[k * nb + j];
+                        let ij = i * nb + j;
+                        if self.nonzero[ij] {
+                            self.blocks[ij] -= update;
+                        } else {
+                            self.blocks[ij] = -update;
+                            self.nonzero[ij] = true;
+                        }
                     }
                 }
             }
@@ -134,6 +144,12 @@ impl BlockLu {
                     .map(|j| (k, j, self.blocks[k * nb + j])),
             );
         }
+        // The multipliers were checked above; U's off-diagonal blocks are not otherwise looked
+        // at before a solve (without a border nothing else would catch a NaN there).
+        let finite = |b: &Matrix3<f64>| b.iter().all(|v| v.is_finite());
+        if !self.upper.iter().all(|(_, _, b)| finite(b)) {
+            return false;
+        }
         if nz == 0 {
             return true;
         }
@@ -145,7 +161,9 @@ impl BlockLu {
         }
         let mut x = std::mem::take(&mut self.a_inv_b);
         for col in x.chunks_exact_mut(na) {
-            self.solve_blocks(col);
+            if col.iter().any(|v| *v != 0.0) {
+                self.solve_blocks(col);
+            }
         }
         self.a_inv_b = x;
         for (r, (row, range)) in self
@@ -266,6 +284,52 @@ mod tests {
         // matrix makes no fill outside the band.
         let pairs: Vec<_> = lu.lower.iter().map(|(i, k, _)| (*i, *k)).collect();
         assert_eq!(pairs, vec![(1, 0), (2, 1), (3, 2)]);
+    }
+
+    /// An arrow matrix (first block row and column full, the rest block-diagonal, 4 blocks
+    /// and 1 border row and column), diagonally dominant: eliminating the first block fills
+    /// every zero block, and the solution still equals nalgebra's to 1e-12 relative, also
+    /// after a factorisation of another matrix in the same storage.
+    #[test]
+    fn fill_in_of_zero_blocks() {
+        let (nb, nz) = (4, 1);
+        let m = 3 * nb + nz;
+        let a = nalgebra::DMatrix::from_fn(m, m, |i, j| {
+            let (bi, bj) = (i / 3, j / 3);
+            let v = ((i * 5 + j * 7) % 9) as f64 - 4.0;
+            if i == j {
+                60.0
+            } else if bi == bj || bi == 0 || bj == 0 || i >= 3 * nb || j >= 3 * nb {
+                v
+            } else {
+                0.0
+            }
+        });
+        let mut lu = BlockLu::new(nb, nz);
+        // A full matrix first, so that stale blocks would show if fill-in reused them.
+        let full = nalgebra::DMatrix::from_fn(m, m, |i, j| if i == j { 60.0 } else { 1.0 });
+        assert!(factor_dense(&mut lu, &full));
+        assert!(factor_dense(&mut lu, &a));
+        let filled = (0..nb * nb).filter(|&ij| lu.nonzero[ij]).count();
+        assert_eq!(filled, nb * nb);
+        let b = nalgebra::DVector::from_fn(m, |i, _| 1.5 - i as f64);
+        let mut x: Vec<f64> = b.iter().copied().collect();
+        lu.solve(&mut x);
+        let x_ref = a.clone().lu().solve(&b).unwrap();
+        for i in 0..m {
+            assert!((x[i] - x_ref[i]).abs() < 1e-12 * x_ref.amax(), "{i}");
+        }
+    }
+
+    /// A NaN above the diagonal with no border (nothing else would see it): refused.
+    #[test]
+    fn refuses_a_non_finite_upper_block() {
+        let mut a = nalgebra::DMatrix::<f64>::identity(6, 6);
+        a[(0, 4)] = f64::NAN;
+        let mut lu = BlockLu::new(2, 0);
+        assert!(!factor_dense(&mut lu, &a));
+        a[(0, 4)] = 0.5;
+        assert!(factor_dense(&mut lu, &a));
     }
 
     /// A weak first diagonal block (multiplier ∞-norm above 1/τ = 10) is refused, so the

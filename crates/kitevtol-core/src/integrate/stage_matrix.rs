@@ -29,6 +29,9 @@ fn entry(n: usize, nq: usize, jac: &[f64], d: f64, inv_d: f64, r: usize, c: usiz
     if r == c { d - w } else { -w }
 }
 
+/// Marks a zero block of W_vq in [`StageMatrix::wq_at`].
+const ZERO_BLOCK: usize = usize::MAX;
+
 /// The factored stage matrix.
 #[derive(Debug, Clone)]
 pub(crate) struct StageMatrix {
@@ -42,8 +45,9 @@ pub(crate) struct StageMatrix {
     pub blocked: bool,
     /// The nonzero 3×3 blocks (i, j) of W[n_q.., ..n_q] / d in the block rows.
     wq_blocks: Vec<(usize, usize, Matrix3<f64>)>,
-    /// The same blocks on the nb × nb grid (`None` = zero), for the block factorisation.
-    wq_grid: Vec<Option<Matrix3<f64>>>,
+    /// Where block (i, j) is in `wq_blocks`, on the nb × nb grid ([`ZERO_BLOCK`] = zero), for
+    /// the block factorisation.
+    wq_at: Vec<usize>,
     /// The scalar rows (from 3 nb on) of W[n_q.., ..n_q] / d, row-major ((n − n_q − 3 nb) × n_q).
     wq_rows: Vec<f64>,
     /// Columns [lo, hi) of each scalar row outside which it is exactly zero (a mechanical W
@@ -68,7 +72,7 @@ impl StageMatrix {
             block_lu: (nb > 0).then(|| BlockLu::new(nb, scalar_rows)),
             blocked: false,
             wq_blocks: Vec::with_capacity(nb * nb),
-            wq_grid: vec![None; nb * nb],
+            wq_at: vec![ZERO_BLOCK; nb * nb],
             wq_rows: vec![0.0; scalar_rows * nq],
             wq_range: vec![(0, nq); scalar_rows],
             rq: vec![0.0; nq],
@@ -103,11 +107,15 @@ impl StageMatrix {
         let (n, nq, nb) = (self.n, self.nq, self.nb);
         let block = |i: usize, j: usize| {
             let wv = Matrix3::from_fn(|r, c| jac[(nq + 3 * i + r) * n + nq + 3 * j + c]);
-            let wq = &self.wq_grid[i * nb + j];
-            if i != j && wq.is_none() && wv.iter().all(|v| *v == 0.0) {
+            let q = self.wq_at[i * nb + j];
+            if i != j && q == ZERO_BLOCK && wv.iter().all(|v| *v == 0.0) {
                 return None;
             }
-            let mut a = -(wq.map_or(wv, |q| wv + q));
+            let mut a = if q == ZERO_BLOCK {
+                -wv
+            } else {
+                -(wv + self.wq_blocks[q].2)
+            };
             if i == j {
                 a += Matrix3::from_diagonal_element(d);
             }
@@ -136,12 +144,15 @@ impl StageMatrix {
             return;
         }
         self.wq_blocks.clear();
-        for (ij, cell) in self.wq_grid.iter_mut().enumerate() {
-            let (i, j) = (ij / nb, ij % nb);
-            let blk = Matrix3::from_fn(|r, c| jac[(nq + 3 * i + r) * n + 3 * j + c]);
-            *cell = blk.iter().any(|v| *v != 0.0).then(|| blk * inv_d);
-            if let Some(b) = cell {
-                self.wq_blocks.push((i, j, *b));
+        for i in 0..nb {
+            for j in 0..nb {
+                let blk = Matrix3::from_fn(|r, c| jac[(nq + 3 * i + r) * n + 3 * j + c]);
+                self.wq_at[i * nb + j] = if blk.iter().any(|v| *v != 0.0) {
+                    self.wq_blocks.push((i, j, blk * inv_d));
+                    self.wq_blocks.len() - 1
+                } else {
+                    ZERO_BLOCK
+                };
             }
         }
         for ((r, row), range) in self

@@ -14,8 +14,9 @@ pub struct Stats {
     pub jacobians: u64,
     /// LU factorisations.
     pub factorizations: u64,
-    /// Those of them done by the pivoting dense LU: all of them for a system without 3-D
-    /// point structure (n_q not a multiple of 3), else only where the block LU refused.
+    /// Those of them done by the pivoting dense LU and successful: all of them for a system
+    /// without 3-D point structure (n_q = 0 or not a multiple of 3), else only where the
+    /// block LU refused.
     pub dense_factorizations: u64,
     /// Accepted steps.
     pub accepted: u64,

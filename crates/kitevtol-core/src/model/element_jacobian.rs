@@ -4,22 +4,22 @@
 //!
 //! Every force of the right-hand side depends on the state of at most four points, so its
 //! derivative is a few 3×3 blocks:
-//! - **springs** (tether segments, bridle and kite springs, kite–drone link) analytically:
-//!   with d = p_b − p_a, ℓ = ‖d‖, u = d/ℓ, P = I − u uᵀ, Δv = v_b − v_a and tension T, the force
-//!   T u on end a has ∂/∂p_b = k u uᵀ + (c/ℓ) u (P Δv)ᵀ + (T/ℓ) P and ∂/∂v_b = c u uᵀ (the
-//!   opposite on end b and for the other end's columns; zero where a tension-only spring or
-//!   the link carries nothing);
-//! - **aerodynamics** (plates, KCU and drone drag), ground contact and the link's smoothed
-//!   ramp by forward differences of the element's own force function in its few inputs (a
-//!   plate's apparent wind and the three plate points), not of the whole right-hand side;
-//! - the **drum**: the θ_w column (rest lengths, particle masses) by one forward difference
+//! - **springs** (tether segments, bridle and kite springs) analytically: with d = p_b − p_a,
+//!   ℓ = ‖d‖, u = d/ℓ, P = I − u uᵀ, Δv = v_b − v_a and tension T, the force T u on end a has
+//!   ∂/∂p_b = k u uᵀ + (c/ℓ) u (P Δv)ᵀ + (T/ℓ) P and ∂/∂v_b = c u uᵀ (the opposite on end b
+//!   and for the other end's columns; zero where a tension-only segment carries nothing);
+//! - **the other elements** — plates (against each plate's apparent wind, and against the
+//!   three plate points through the body axes), tether drag, KCU and drone drag, the
+//!   kite–drone link with its smoothed ramp, ground contact — by forward differences of the
+//!   element's own force function in its few inputs, not of the whole right-hand side; the
+//!   mast analytically;
+//! - **the drum**: the θ_w column (rest lengths, particle masses) by one forward difference
 //!   of the whole right-hand side; θ̇_w = ω_w, and ω̇_w against ω_w and (by the chain rule
 //!   through the first segment's tension) against the first particle, by differences of the
 //!   winch model.
 //!
-//! Left out (small against 1/(γh) at the steps taken, measured in the tests): the spatial
-//! gradient of the wind (a gust changes over metres, a point moves by δ ≈ 1e-8 m) and the
-//! tether drag (a few N on 16 m segments: ∂F/∂v ≈ 0.4 N s/m against particle masses of 0.2 kg).
+//! Left out: the spatial gradient of the wind (the wind at each element is held; in
+//! turbulence it adds ~1 1/s² to the rows of slack tether particles, measured in the tests).
 //! It costs 1 right-hand side plus the element work, against 38 right-hand sides for the
 //! grouped forward differences of [`super::jacobian`].
 
@@ -66,8 +66,17 @@ fn spring_blocks(
     Some((kp, uu * c))
 }
 
-/// ∂f/∂y of a 3-vector function at y (forward differences, steps as in
-/// [`fd_step`]), given f0 = f(y).
+/// Forward-difference step for an element input y: √(ε · max(|y|, 1)). The inputs are
+/// positions [m], velocities and apparent winds [m/s] and tensions [N] of order one or more; a
+/// step of order √ε balances truncation and rounding (RADAU5's floor of 1e-5 in
+/// [`fd_step`] would make the step ~5e-11 at an input that is exactly 0, and the rounding
+/// of forces of 1e3-1e6 N then dominates).
+fn element_step(y: f64) -> f64 {
+    (f64::EPSILON * y.abs().max(1.0)).sqrt()
+}
+
+/// ∂f/∂y of a 3-vector function at y (forward differences, steps [`element_step`]), given
+/// f0 = f(y).
 fn fd_block(
     f: impl Fn(&Vector3<f64>) -> Vector3<f64>,
     y: &Vector3<f64>,
@@ -76,7 +85,7 @@ fn fd_block(
     let mut m = Matrix3::zeros();
     for c in 0..3 {
         let mut yp = *y;
-        yp[c] += fd_step(y[c]);
+        yp[c] += element_step(y[c]);
         let h = yp[c] - y[c];
         m.set_column(c, &((f(&yp) - f0) / h));
     }
@@ -252,7 +261,7 @@ impl<W: Wind> Plant<W> {
                 .acceleration(&self.inputs.winch, omega, tension)
         };
         let a0 = acc(omega, tension);
-        let (dt, dw) = (fd_step(tension), fd_step(omega));
+        let (dt, dw) = (element_step(tension), element_step(omega));
         let da_dt = (acc(omega, tension + dt) - a0) / dt;
         let jac = rows.jac;
         for c in 0..3 {
@@ -287,12 +296,16 @@ impl<W: Wind> Plant<W> {
         let p = &self.params;
         let lay = p.layout;
         let rho_cd_d = p.air_density * p.tether_drag_coefficient * p.tether_diameter;
+        let d = pb - pa;
+        if d.norm() <= 0.0 {
+            // The right-hand side gives a segment of zero length no drag (no direction).
+            return;
+        }
         let v_app = self.wind.velocity(&(0.5 * (pa + pb)), t) - 0.5 * (va + vb);
         let half = |d: &Vector3<f64>, v: &Vector3<f64>| {
             let len = d.norm();
             segment_drag(rho_cd_d, len, &(d / len), v) * 0.5
         };
-        let d = pb - pa;
         let f0 = half(&d, &v_app);
         let dd = fd_block(|y| half(y, &v_app), &d, &f0);
         let dv = fd_block(|y| half(&d, y), &v_app, &f0) * -0.5;
@@ -355,7 +368,7 @@ impl<W: Wind> Plant<W> {
             let mut cols = [Matrix3::zeros(); 3];
             for c in 0..3 {
                 let mut pp = pts;
-                pp[j][c] += fd_step(pts[j][c]);
+                pp[j][c] += element_step(pts[j][c]);
                 let h = pp[j][c] - pts[j][c];
                 let ax = axes_of(&pp);
                 for (i, col) in cols.iter_mut().enumerate() {
@@ -381,62 +394,96 @@ mod tests {
     use crate::SystemConfig;
     use crate::integrate::OdeSystem;
     use crate::model::jacobian::tests::disturbed;
-    use crate::model::{Plant, PlantOptions, PlantParams, WinchInput, parked_state};
+    use crate::model::{Mast, Plant, PlantOptions, PlantParams, WinchInput, parked_state};
     use crate::wind::{UniformWind, Wind, WindField};
     use nalgebra::Vector3;
 
-    /// The largest |element − grouped forward differences| of an entry, in units of
-    /// 1e-4 × the largest |entry| of its row plus an absolute `floor` (so ≤ 1 passes).
-    fn worst<W: Wind>(p: &Plant<W>, t: f64, x: &[f64], floor: f64) -> f64 {
+    /// Central differences of the whole right-hand side (2n calls) with steps
+    /// ε^(1/3) · max(|x_j|, 1): truncation O(h²) and rounding O(ε/h), both ~1e-11 relative.
+    fn central<W: Wind>(p: &Plant<W>, t: f64, x: &[f64]) -> Vec<f64> {
+        let n = p.dim();
+        let mut jac = vec![0.0; n * n];
+        let (mut xp, mut fp, mut fm) = (x.to_vec(), vec![0.0; n], vec![0.0; n]);
+        for j in 0..n {
+            let h = f64::EPSILON.cbrt() * x[j].abs().max(1.0);
+            xp[j] = x[j] + h;
+            p.rhs(t, &xp, &mut fp);
+            xp[j] = x[j] - h;
+            p.rhs(t, &xp, &mut fm);
+            xp[j] = x[j];
+            for r in 0..n {
+                jac[r * n + j] = (fp[r] - fm[r]) / (2.0 * h);
+            }
+        }
+        jac
+    }
+
+    /// The largest |element − central| of an entry in units of `rel` × the largest |entry|
+    /// of its row plus `floor` (≤ 1 passes); the element Jacobian must be finite.
+    fn worst<W: Wind>(p: &Plant<W>, t: f64, x: &[f64], rel: f64, floor: f64) -> f64 {
         let n = p.dim();
         let mut fx = vec![0.0; n];
         p.rhs(t, x, &mut fx);
-        let (mut a, mut b, mut s) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; 2 * n]);
+        let (mut a, mut s) = (vec![0.0; n * n], vec![0.0; 2 * n]);
         assert_eq!(p.element_jacobian(t, x, &fx, &mut a, &mut s), 1);
-        p.grouped_jacobian(t, x, &fx, &mut b, &mut s);
+        assert!(a.iter().all(|v| v.is_finite()));
+        let b = central(p, t, x);
         let mut worst = 0.0f64;
         for (ra, rb) in a.chunks_exact(n).zip(b.chunks_exact(n)) {
             let scale = rb.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             for (u, v) in ra.iter().zip(rb) {
                 let d = (u - v).abs();
                 if d > 0.0 {
-                    worst = worst.max(d / (1e-4 * scale + floor));
+                    worst = worst.max(d / (rel * scale + floor));
                 }
             }
         }
         worst
     }
 
-    /// Against the grouped forward differences of the whole right-hand side: in uniform wind
-    /// every entry agrees to 2e-4 of its row's largest entry (forward-difference truncation
-    /// and rounding; measured ≤ 1.9e-4), parked and away from equilibrium with the link
-    /// pulling, the drone in the ground, slack segments, reel-out and steering, for 6 and 30
-    /// segments. In turbulence the omitted wind gradient adds up to ~1.3 (1/s², on slack
-    /// tether particles whose only force is drag), so there the bound is 1e-4 of the row
-    /// plus 3: tiny against the stage matrix's diagonal 1/(γh) ≥ 100 1/s at the steps taken.
+    /// Against central differences of the whole right-hand side, every entry agrees to
+    /// 2e-6 of its row's largest entry (measured ≤ 8.6e-7: the element forward differences'
+    /// truncation and rounding at steps √ε): parked; with a torque-controlled winch (the
+    /// winch row's chain rule); away from equilibrium with the link pulling, the drone in the
+    /// ground, slack segments, reel-out and steering; on the mast; for 6 and 30 segments. In
+    /// turbulence the omitted wind gradient adds an absolute 20 (1/s², measured ≤ 10): small
+    /// against (1/(γh))² ≥ 1e4 1/s² of the stage matrix at the steps taken. With zero-length
+    /// segments (non-smooth there) the Jacobian stays finite and within 1e-2 of the row.
     #[test]
-    fn element_jacobian_matches_forward_differences() {
+    fn element_jacobian_matches_central_differences() {
         let cfg = SystemConfig::default();
         for n in [6, 30] {
             let params = PlantParams::new(&cfg, n, PlantOptions::default()).unwrap();
             let mut p = Plant::new(params, UniformWind(Vector3::new(10.0, 0.0, 0.0)));
             let x0 = parked_state(&p, 100.0).unwrap().state;
-            let w = worst(&p, 0.0, &x0, 0.0);
-            assert!(w < 2.0, "{n} segments, parked: {w}");
+            let lay = p.layout();
+            let check = |w: f64, what: &str| assert!(w < 1.0, "{n} segments, {what}: {w}");
+            check(worst(&p, 0.0, &x0, 2e-6, 0.0), "parked");
+            p.inputs.winch = WinchInput::Torque(-100.0);
+            check(worst(&p, 0.0, &x0, 2e-6, 0.0), "torque");
             p.inputs.link_attached = true;
             p.inputs.thrust = Vector3::new(0.0, 0.0, 500.0);
             p.inputs.winch = WinchInput::Speed(1.0);
             p.inputs.kite.steering = 0.3;
             let mut x = disturbed(&x0);
-            let lay = p.layout();
             x[lay.pos(lay.drone()) + 2] = -0.05;
-            let w = worst(&p, 0.4, &x, 0.0);
-            assert!(w < 2.0, "{n} segments, disturbed: {w}");
+            check(worst(&p, 0.4, &x, 2e-6, 0.0), "disturbed");
             let field = WindField::new(&cfg.wind, 10.0).unwrap();
             let mut q = Plant::new(p.params.clone(), field);
             q.inputs = p.inputs;
-            let w = worst(&q, 3.0, &x, 3.0);
-            assert!(w < 1.0, "{n} segments, turbulence: {w}");
+            check(worst(&q, 3.0, &x, 2e-6, 20.0), "turbulence");
+            let mut m = Plant::new(p.params.clone(), UniformWind(Vector3::new(10.0, 0.0, 0.0)));
+            m.mast = Some(Mast::new(std::array::from_fn(|i| {
+                lay.position(&x0, lay.kcu() + i)
+            })));
+            m.inputs.mast_attached = true;
+            check(worst(&m, 0.0, &x0, 2e-6, 0.0), "mast");
+            // Point 0 at the winch (segment 1 of zero length), point 2 on point 1 (segment 3).
+            let mut z = x0.clone();
+            z[lay.pos(0)..lay.pos(0) + 3].fill(0.0);
+            let p1: Vec<f64> = z[lay.pos(1)..lay.pos(1) + 3].to_vec();
+            z[lay.pos(2)..lay.pos(2) + 3].copy_from_slice(&p1);
+            check(worst(&p, 0.0, &z, 1e-2, 0.0), "zero-length segments");
         }
     }
 }

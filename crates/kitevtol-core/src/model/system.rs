@@ -344,7 +344,7 @@ impl<W: Wind> OdeSystem for Plant<W> {
         self.params.layout.vel(0)
     }
 
-    /// The element Jacobian ([`Plant::element_jacobian`]): 2 RHS calls plus the work of the
+    /// The element Jacobian ([`Plant::element_jacobian`]): 1 RHS call plus the work of the
     /// force elements.
     fn jacobian(&self, t: f64, x: &[f64], fx: &[f64], jac: &mut [f64], scratch: &mut [f64]) -> u64 {
         self.element_jacobian(t, x, fx, jac, scratch)

@@ -109,7 +109,9 @@ impl BlockLu {
                     continue;
                 }
                 let l = self.blocks[i * nb + k] * inv;
-                let within = norm_inf(&l) <= 1.0 / PIVOT_THRESHOLD;
+                // (`norm_inf` alone would pass a NaN: `f64::max` ignores it.)
+                let within =
+                    l.iter().all(|v| v.is_finite()) && norm_inf(&l) <= 1.0 / PIVOT_THRESHOLD;
                 if !within {
                     return false;
                 }
@@ -321,15 +323,17 @@ mod tests {
         }
     }
 
-    /// A NaN above the diagonal with no border (nothing else would see it): refused.
+    /// A NaN above or below the diagonal with no border (nothing else would see it): refused.
     #[test]
-    fn refuses_a_non_finite_upper_block() {
-        let mut a = nalgebra::DMatrix::<f64>::identity(6, 6);
-        a[(0, 4)] = f64::NAN;
-        let mut lu = BlockLu::new(2, 0);
-        assert!(!factor_dense(&mut lu, &a));
-        a[(0, 4)] = 0.5;
-        assert!(factor_dense(&mut lu, &a));
+    fn refuses_non_finite_off_diagonal_blocks() {
+        for (r, c) in [(0, 4), (4, 0)] {
+            let mut a = nalgebra::DMatrix::<f64>::identity(6, 6);
+            a[(r, c)] = f64::NAN;
+            let mut lu = BlockLu::new(2, 0);
+            assert!(!factor_dense(&mut lu, &a), "NaN at ({r}, {c})");
+            a[(r, c)] = 0.5;
+            assert!(factor_dense(&mut lu, &a));
+        }
     }
 
     /// A weak first diagonal block (multiplier ∞-norm above 1/τ = 10) is refused, so the

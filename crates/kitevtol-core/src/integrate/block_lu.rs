@@ -78,8 +78,9 @@ impl BlockLu {
 
     /// Factors M, given its 3×3 blocks `block(i, j)` of A (`None` for a zero block) and its
     /// border entries `entry(r, c)` (r or c ≥ 3 nb). Returns `false` when a pivot block is
-    /// singular or not finite or a multiplier block exceeds the threshold (then nothing from
-    /// this call may be used).
+    /// singular or its inverse not finite, a multiplier block is not finite or exceeds the
+    /// threshold, a block of U is not finite, or [`DenseLu::factor`] of the Schur complement
+    /// fails (then nothing from this call may be used).
     pub fn factor(
         &mut self,
         block: impl Fn(usize, usize) -> Option<Matrix3<f64>>,

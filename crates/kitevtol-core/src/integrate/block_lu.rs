@@ -254,6 +254,22 @@ mod tests {
         lu.factor(block, |r, c| a[(r, c)])
     }
 
+    /// The factored `lu` solves a x = b, b_i = `rhs(i)`, like nalgebra's pivoting LU to 1e-12
+    /// of the largest |x_i| (the test matrices are well conditioned; this is rounding).
+    fn assert_solves_like_nalgebra(
+        lu: &BlockLu,
+        a: &nalgebra::DMatrix<f64>,
+        rhs: impl Fn(usize) -> f64,
+    ) {
+        let b = nalgebra::DVector::from_fn(a.nrows(), |i, _| rhs(i));
+        let mut x: Vec<f64> = b.iter().copied().collect();
+        lu.solve(&mut x);
+        let x_ref = a.clone().lu().solve(&b).unwrap();
+        for (i, (u, v)) in x.iter().zip(x_ref.iter()).enumerate() {
+            assert!((u - v).abs() < 1e-12 * x_ref.amax(), "{i}: {u} vs {v}");
+        }
+    }
+
     /// A block-tridiagonal 4-block matrix with a dense 2-block corner and 2 border rows and
     /// columns, diagonally dominant: the block LU solves it like nalgebra's pivoting LU to
     /// 1e-12 relative (well conditioned; this is rounding).
@@ -276,13 +292,7 @@ mod tests {
         });
         let mut lu = BlockLu::new(nb, nz);
         assert!(factor_dense(&mut lu, &a));
-        let b = nalgebra::DVector::from_fn(m, |i, _| i as f64 - 2.5);
-        let mut x: Vec<f64> = b.iter().copied().collect();
-        lu.solve(&mut x);
-        let x_ref = a.clone().lu().solve(&b).unwrap();
-        for i in 0..m {
-            assert!((x[i] - x_ref[i]).abs() < 1e-12 * x_ref.amax(), "{i}");
-        }
+        assert_solves_like_nalgebra(&lu, &a, |i| i as f64 - 2.5);
         // Only (1, 0), (2, 1) and (3, 2) below the diagonal: eliminating a block-tridiagonal
         // matrix makes no fill outside the band.
         let pairs: Vec<_> = lu.lower.iter().map(|(i, k, _)| (*i, *k)).collect();
@@ -315,13 +325,7 @@ mod tests {
         assert!(factor_dense(&mut lu, &a));
         let filled = (0..nb * nb).filter(|&ij| lu.nonzero[ij]).count();
         assert_eq!(filled, nb * nb);
-        let b = nalgebra::DVector::from_fn(m, |i, _| 1.5 - i as f64);
-        let mut x: Vec<f64> = b.iter().copied().collect();
-        lu.solve(&mut x);
-        let x_ref = a.clone().lu().solve(&b).unwrap();
-        for i in 0..m {
-            assert!((x[i] - x_ref[i]).abs() < 1e-12 * x_ref.amax(), "{i}");
-        }
+        assert_solves_like_nalgebra(&lu, &a, |i| 1.5 - i as f64);
     }
 
     /// A NaN above or below the diagonal with no border (nothing else would see it): refused.

@@ -212,6 +212,17 @@ impl StageMatrix {
 mod tests {
     use super::*;
 
+    /// `full` and `reduced` solve r alike to 1e-12 relative, at least 1e-12 absolute (the
+    /// test matrices are well conditioned; this is rounding).
+    fn assert_same_solve(full: &mut StageMatrix, reduced: &mut StageMatrix, r: &[f64], d: f64) {
+        let (mut a, mut b) = (r.to_vec(), r.to_vec());
+        full.solve(&mut a, d);
+        reduced.solve(&mut b, d);
+        for (i, (u, v)) in a.iter().zip(&b).enumerate() {
+            assert!((u - v).abs() < 1e-12 * u.abs().max(1.0), "{i}: {u} vs {v}");
+        }
+    }
+
     /// The plant's stage matrix at the parked state (6 segments, uniform 10 m/s, h = 0.02 s
     /// and 0.002 s) is factored by 3×3 blocks (no multiplier block above the threshold), and
     /// the block solve equals the pivoting dense LU's to 1e-10 relative (rounding). The dense
@@ -283,17 +294,7 @@ mod tests {
         let mut full = StageMatrix::new(n, 0);
         assert!(full.factor(&jac, d, h));
         let r: Vec<f64> = (0..n).map(|i| i as f64 - 4.0).collect();
-        let (mut a, mut b) = (r.clone(), r.clone());
-        full.solve(&mut a, d);
-        red.solve(&mut b, d);
-        for i in 0..n {
-            assert!(
-                (a[i] - b[i]).abs() < 1e-12 * a[i].abs().max(1.0),
-                "{i}: {} vs {}",
-                a[i],
-                b[i]
-            );
-        }
+        assert_same_solve(&mut full, &mut red, &r, d);
     }
 
     /// A mechanical W = [[0, I], [A, B]] (n = 6, n_q = 3): the reduced solve equals the full one
@@ -314,16 +315,6 @@ mod tests {
         let mut full = StageMatrix::new(n, 0);
         let mut red = StageMatrix::new(n, nq);
         assert!(full.factor(&jac, d, h) && red.factor(&jac, d, h));
-        let (mut a, mut b) = (r.clone(), r.clone());
-        full.solve(&mut a, d);
-        red.solve(&mut b, d);
-        for i in 0..n {
-            assert!(
-                (a[i] - b[i]).abs() < 1e-12 * a[i].abs().max(1.0),
-                "{i}: {} vs {}",
-                a[i],
-                b[i]
-            );
-        }
+        assert_same_solve(&mut full, &mut red, &r, d);
     }
 }

@@ -35,8 +35,8 @@ use crate::integrate::{OdeSystem, fd_step};
 use crate::wind::Wind;
 use nalgebra::{Matrix3, Vector3};
 
-/// ∂(T u)/∂p_b and ∂(T u)/∂v_b of a spring-damper's force T u on its end a (the tension of
-/// [`super::tether::spring_tension`]), or `None` where it carries no force.
+/// ∂(T u)/∂p_b and ∂(T u)/∂v_b of a spring-damper's force T u on its end a (T and u from
+/// [`spring_tension`]), or `None` where it carries no force.
 #[allow(clippy::too_many_arguments)]
 fn spring_blocks(
     pa: &Vector3<f64>,
@@ -48,18 +48,12 @@ fn spring_blocks(
     c: f64,
     tension_only: bool,
 ) -> Option<(Matrix3<f64>, Matrix3<f64>)> {
-    let d = pb - pa;
-    let len = d.norm();
-    if len <= 0.0 {
+    let (t, u, len) = spring_tension(pa, pb, va, vb, l0, k, c, tension_only);
+    // A tension-only spring that carries nothing is slack or held at the floor T = 0.
+    if len <= 0.0 || (tension_only && t <= 0.0) {
         return None;
     }
-    let u = d / len;
     let dv = vb - va;
-    let strain = len - l0;
-    let t = k * strain + c * u.dot(&dv);
-    if tension_only && (strain <= 0.0 || t <= 0.0) {
-        return None;
-    }
     let uu = u * u.transpose();
     let p = Matrix3::identity() - uu;
     let kp = uu * k + u * (p * dv).transpose() * (c / len) + p * (t / len);

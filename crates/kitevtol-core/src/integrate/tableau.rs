@@ -290,4 +290,28 @@ mod tests {
         }
         assert!((t.gamma - t.b[3]).abs() < 1e-15);
     }
+
+    /// R(−∞) = 1 − wᵀ β⁻¹ 1 of the stability function R(z) = 1 + z wᵀ (I − z β)⁻¹ 1 with
+    /// β = a + Γ, for the weights w.
+    fn stability_at_infinity(t: &RosenbrockTableau<4>, w: &[f64; 4]) -> f64 {
+        // Forward substitution β y = 1 (β lower triangular with diagonal γ).
+        let mut y = [0.0; 4];
+        for i in 0..4 {
+            let s: f64 = (0..i).map(|j| (t.a[i][j] + t.g[i][j]) * y[j]).sum();
+            y[i] = (1.0 - s) / t.gamma;
+        }
+        1.0 - w.iter().zip(&y).map(|(w, y)| w * y).sum::<f64>()
+    }
+
+    /// ROS34PW2 is L-stable (R(−∞) = 0), its embedded method is not: R̂(−∞) = −0.478 (computed
+    /// here from the coefficients; Rang and Angermann 2005 state only the main method's
+    /// L-stability). So the error estimate keeps ~0.48 of every stiff component the step
+    /// leaves, and the step control resolves excited fast modes (README, "Performance").
+    #[test]
+    fn ros34pw2_embedded_method_is_not_l_stable() {
+        let t = &ROS34PW2;
+        assert!(stability_at_infinity(t, &t.b).abs() < 1e-14);
+        let r_hat = stability_at_infinity(t, &t.b_hat);
+        assert!((r_hat + 0.478350).abs() < 1e-6, "{r_hat}");
+    }
 }

@@ -8,7 +8,8 @@
 //!
 //! Prints per setting the accepted steps, RHS calls, Jacobians and LUs, and the largest
 //! differences from the reference over all control samples: particle position [mm], tether
-//! force at the winch [% of its mean] and tangential heading Ψ_t [deg].
+//! force at the winch [% of its mean] and tangential heading Ψ_t [deg]. A setting whose run
+//! diverges stops the program with the integrator's error (time and reason).
 
 use kitevtol_benches::{Case, RunResult, Setup, Variant, setup, whole_run};
 use kitevtol_core::integrate::IntegratorOptions;

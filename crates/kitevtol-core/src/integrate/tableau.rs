@@ -303,10 +303,10 @@ mod tests {
         1.0 - w.iter().zip(&y).map(|(w, y)| w * y).sum::<f64>()
     }
 
-    /// ROS34PW2 is L-stable (R(−∞) = 0), its embedded method is not: R̂(−∞) = −0.478 (computed
-    /// here from the coefficients; Rang and Angermann 2005 state only the main method's
-    /// L-stability). So the error estimate keeps ~0.48 of every stiff component the step
-    /// leaves, and the step control resolves excited fast modes (README, "Performance").
+    /// ROS34PW2 is L-stable (R(−∞) = 0), its embedded method is not: R̂(−∞) = −0.478, computed
+    /// here from the coefficients (numpy gives −0.47834977). For a stiff component y the
+    /// error estimate (R − R̂)(hλ)·y tends to 0.48·y, so the step control resolves excited
+    /// fast modes instead of letting the main method damp them (README, "Performance").
     #[test]
     fn ros34pw2_embedded_method_is_not_l_stable() {
         let t = &ROS34PW2;

@@ -1,9 +1,10 @@
 """Eigenmodes of the parked plant: why a turbulent run needs ~3 steps per 20 Hz sample.
 
 Linearises the Rust right-hand side (central differences) at the parked state of a 100 m
-tether, 6 segments, in a uniform 10 m/s wind, and prints every oscillatory or decaying mode:
-eigenvalue λ [1/s], |λ|, damping ratio ζ = −Re λ/|λ|, and the three points with the largest
-velocity share. Points: 0-4 tether particles, 5 KCU, 6-9 kite A-D, 10 drone.
+tether, 6 segments, in a uniform 10 m/s wind (not the benches' shear and gusts), and prints
+every mode (one of each complex pair; the three rigid-body zeros left out, the growing heading
+mode included): eigenvalue λ [1/s] (damped frequency Im λ/2π, natural |λ|/2π), |λ|, damping
+ratio ζ = −Re λ/|λ|, and the three points with the largest velocity share. Points: 0-4 tether particles, 5 KCU, 6-9 kite A-D, 10 drone.
 
 Run: python benches/plant_modes.py
 """

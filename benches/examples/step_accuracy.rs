@@ -7,8 +7,9 @@
 //! `fixed_step` > 0 switches the error control off and steps by that size [s]).
 //!
 //! Prints per setting the accepted steps, RHS calls, Jacobians and LUs, and the largest
-//! differences from the reference over all control samples: particle position [mm], tether
-//! force at the winch [% of its mean] and tangential heading Ψ_t [deg]. A setting whose run
+//! differences from the reference over all control samples: position (any coordinate of any
+//! point) [mm], tether force at the winch [% of the reference's mean] and tangential heading
+//! Ψ_t [deg]. A setting whose run
 //! diverges stops the program with the integrator's error (time and reason).
 
 use kitevtol_benches::{Case, RunResult, Setup, Variant, setup, whole_run};
@@ -42,10 +43,10 @@ fn options(spec: &str) -> IntegratorOptions {
 fn main() {
     let a: Vec<String> = std::env::args().skip(1).collect();
     assert!(a.len() >= 3, "usage: step_accuracy parked|reel T SPEC…");
-    let case = if a[0] == "parked" {
-        Case::Parked
-    } else {
-        Case::ReelOut
+    let case = match a[0].as_str() {
+        "parked" => Case::Parked,
+        "reel" => Case::ReelOut,
+        other => panic!("CASE is parked or reel, not {other:?}"),
     };
     let t_end: f64 = a[1].parse().expect("T in seconds");
     let mut s = setup(6, true, t_end);

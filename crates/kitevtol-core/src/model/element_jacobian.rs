@@ -19,7 +19,7 @@
 //!   winch model.
 //!
 //! Left out: the spatial gradient of the wind (the wind at each element is held; in
-//! turbulence it adds ~1 1/s² to the rows of slack tether particles, measured in the tests).
+//! turbulence the true Jacobian differs by it by up to ~10 1/s², measured in the test).
 //! It costs 1 right-hand side plus the element work, against 38 right-hand sides for the
 //! grouped forward differences of [`super::jacobian`].
 

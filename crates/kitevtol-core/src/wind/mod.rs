@@ -36,9 +36,9 @@ impl Wind for UniformWind {
 }
 
 /// ⌊r⌋ as an index for a table coordinate r ≥ 0 below 2⁶³ (clamped by the caller; NaN gives
-/// 0). Through i64, which x86-64 converts in one instruction: the saturating f64 → usize
-/// cast made the gust-record look-up line the largest of the wind query (15 instructions per
-/// look-up by callgrind; 8 through i64).
+/// 0). Through i64, for which x86-64 has a conversion instruction (Rust's saturation adds a
+/// few compares around it): the f64 → usize cast made the gust-record look-up line the
+/// largest of the wind query (15 instructions per look-up by callgrind; 8 through i64).
 #[inline]
 fn index_below(r: f64) -> usize {
     r as i64 as usize

@@ -10,5 +10,6 @@ fn pool(threads: usize) -> rayon::ThreadPool {
 
 mod equilibrium;
 mod integrators;
+mod layers;
 mod plant;
 mod sim;

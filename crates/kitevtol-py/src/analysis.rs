@@ -90,11 +90,7 @@ pub fn min_wind_speed(
 pub fn size_drone(py: Python<'_>, config_json: &str) -> PyResult<(f64, f64, f64, f64, f64)> {
     let config = parse(config_json)?;
     detached(py, move || {
-        let s = analysis::sizing::size_drone(
-            &config.drone,
-            config.kite.total_mass(),
-            &config.environment,
-        )?;
+        let s = analysis::size_drone(&config.drone, config.kite.total_mass(), &config.environment)?;
         Ok((
             s.power,
             s.battery_mass,

@@ -5,10 +5,9 @@ use crate::config::parse;
 use crate::errors::{detached, to_py};
 use kitevtol_core::Error;
 use kitevtol_core::integrate::OdeSystem;
-use kitevtol_core::model::equilibrium::mast_state;
 use kitevtol_core::model::{
     KiteControls, ParkedState, Plant as CorePlant, PlantInputs, PlantOptions, PlantParams,
-    WinchInput, parked_state,
+    WinchInput, mast_state, parked_state,
 };
 use kitevtol_core::wind::UniformWind;
 use nalgebra::Vector3;

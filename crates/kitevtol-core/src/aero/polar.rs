@@ -1,8 +1,8 @@
-//! The kite's lift and drag polars C_L(α), C_D(α) (reference/kps4.md §2).
+//! The kite's lift and drag polars C_L(α), C_D(α) (docs/model.md).
 
-use super::spline::CubicSpline;
 use crate::config::PolarConfig;
 use crate::error::Result;
+use crate::numerics::CubicSpline;
 
 /// Lift and drag coefficients as functions of the angle of attack α [rad], interpolated by
 /// not-a-knot cubic splines through the configured tables; C_D is multiplied by the drag factor.
@@ -51,7 +51,7 @@ mod tests {
     use super::*;
     use crate::config::SystemConfig;
 
-    /// Check values of reference/kps4.md §2 (spline through the public HYDRA tables).
+    /// Check values of the spline through the public HYDRA tables (docs/model.md).
     #[test]
     fn hydra_spline_check_values() {
         let mut cfg = SystemConfig::default().kite.polar;

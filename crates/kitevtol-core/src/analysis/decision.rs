@@ -1,11 +1,11 @@
-//! The launch/landing decision of the paper's section VI (SPEC §2, last paragraph): from a
+//! The launch/landing decision of the paper's section VI (docs/analysis.md): from a
 //! measured W20, whether to launch from the mast or with the drone, where to release, along
 //! which path angle, and how fast to reel in for landing.
 
 use super::equilibrium::{check_pitch, equilibria};
-use super::point_kite::PointKite;
 use crate::SystemConfig;
 use crate::error::{Error, Result, check_range};
+use crate::model::point_kite::PointKite;
 use crate::wind::{Shear, release_altitude};
 use std::f64::consts::FRAC_PI_2;
 
@@ -101,7 +101,8 @@ pub fn landing_reel_speed(kite: &PointKite, v_w: f64, pitch: f64, max_speed: f64
 /// The decision of section VI for a measured `w20` [m/s] and an assumed pitch Θ_t [rad].
 ///
 /// 1. W20 ≥ `launch.w20_mast_min`: launch from the mast; the kite parks at h_r,min.
-/// 2. Otherwise the drone releases at h_r = max(h_r(W20), h_r,min) (SPEC §4), which must not
+/// 2. Otherwise the drone releases at h_r = max(h_r(W20), h_r,min) (eq. 24 solved for the
+///    height, paper section IV.A.1; docs/wind.md), which must not
 ///    exceed h_r,max = t_max · v_d · sin γ_l (the flight-time bound).
 /// 3. At that altitude the shear-model wind must give a parking equilibrium.
 /// 4. Landing reels in at [`landing_reel_speed`], predictable only for W20 ≥ W20,min,mast.
@@ -221,7 +222,8 @@ mod tests {
         assert!(strong.landing_reel_speed < 0.0, "{strong:?}");
         let weak = decide(5.0);
         assert_eq!(weak.mode, LaunchMode::Drone);
-        // SPEC §4: h_r(5 m/s) = 114.8 m for v_req = 8 m/s, and the shear model gives 8 m/s there.
+        // h_r(5 m/s) = 114.8 m for v_req = 8 m/s (docs/analysis.md), and the shear model gives
+        // 8 m/s there.
         assert!((weak.release_altitude - 114.8).abs() < 0.1, "{weak:?}");
         assert!((weak.wind_at_release - 8.0).abs() < 1e-9);
         assert!(weak.landing_reel_speed.is_nan());
@@ -263,7 +265,7 @@ mod tests {
         };
         // Bisected to 1e-6 m/s: feasible at v, infeasible 1e-5 m/s faster.
         assert!(ok(v) && !ok(v - 1e-5), "v = {v}");
-        // Paper: about -1.6 m/s at 8 m/s and pitch 0 (SPEC §2).
+        // Paper: about -1.6 m/s at 8 m/s and pitch 0 (section II.A, Fig. 5; docs/analysis.md).
         assert!((v + 1.6).abs() < 0.2, "v = {v}");
     }
 }

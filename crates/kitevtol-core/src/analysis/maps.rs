@@ -9,9 +9,10 @@
 //! (tested), so the map shows the equilibrium a parked kite would settle into. The number of
 //! roots of every cell is returned alongside. Cells without a feasible root hold NaN.
 
-use super::equilibrium::{Equilibrium, Scan, check_pitch, check_reel_speed, check_wind};
-use super::point_kite::PointKite;
+use super::equilibrium::{Equilibrium, check_pitch, check_reel_speed, check_wind};
 use crate::error::{Error, Result};
+use crate::model::point_kite::PointKite;
+use crate::model::point_kite_equilibria::Scan;
 use rayon::prelude::*;
 
 /// Largest number of cells of one map.

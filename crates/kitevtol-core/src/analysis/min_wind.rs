@@ -1,9 +1,10 @@
 //! The lowest wind speed with a feasible equilibrium (the crosses of the paper's figures 4-6
-//! and its "minimum wind speed" numbers, SPEC §2).
+//! and its "minimum wind speed" numbers, section II.A; docs/analysis.md).
 
-use super::equilibrium::{MAX_WIND, Scan, check_pitch, check_reel_speed};
-use super::point_kite::PointKite;
+use super::equilibrium::{MAX_WIND, check_pitch, check_reel_speed};
 use crate::error::{Error, Result};
+use crate::model::point_kite::PointKite;
+use crate::model::point_kite_equilibria::Scan;
 
 /// Wind-speed step of the search for the first feasible wind [m/s].
 const MIN_WIND_SCAN_STEP: f64 = 0.25;

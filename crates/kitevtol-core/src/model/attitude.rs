@@ -1,13 +1,13 @@
 //! What the controllers sense: positions, velocities, forces, the kite attitude relative to
-//! the tangential plane (SPEC §1, eq. 45-50) from the particles, apparent wind and angles of
+//! the tangential plane (eq. 45-50, docs/model.md) from the particles, apparent wind and angles of
 //! attack; and the mechanical energy used by the conservation tests.
 //!
 //! "The kite" is the top particle B (the link attachment and the kite position of the
 //! published model); elevation, azimuth and the T frame are taken at B.
 
 use super::kite::PlateForces;
-use super::state::{StateLayout, read3};
-use super::system::{MAX_POINTS, Plant};
+use super::state::{MAX_POINTS, StateLayout, read3};
+use super::system::Plant;
 use super::tether::{spring_energy, spring_tension};
 use crate::frames::{body_axes, elevation_azimuth, m_wb, m_wt, tangential_euler};
 use crate::wind::Wind;
@@ -58,7 +58,7 @@ pub struct PlantOutputs {
     pub alpha: [f64; 3],
 }
 
-/// The kite's place and attitude from the particles (SPEC §1): elevation φ and azimuth λ of
+/// The kite's place and attitude from the particles (eq. 45-50): elevation φ and azimuth λ of
 /// B, and roll Φ_t, pitch Θ_t, tangential heading Ψ_t of eq. 50 [rad].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Attitude {

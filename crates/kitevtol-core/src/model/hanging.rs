@@ -5,8 +5,8 @@
 //! first S comes from the inextensible continuous catenary. Air drag is left out (it is a
 //! first guess that the plant's own equilibrium solver then polishes).
 
-use crate::analysis::roots::brent_root;
 use crate::error::{Error, Result};
+use crate::numerics::brent_root;
 use nalgebra::{Matrix3, Vector3};
 
 /// A uniform chain of `segments` segments of rest length `rest` [m], stiffness `k` [N/m],

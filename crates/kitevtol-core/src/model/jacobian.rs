@@ -16,8 +16,7 @@
 //! of [`forward_difference_jacobian`](crate::integrate::forward_difference_jacobian), so the
 //! result equals the dense forward differences (tested).
 
-use super::state::StateLayout;
-use super::system::MAX_POINTS;
+use super::state::{MAX_POINTS, StateLayout};
 
 /// Most neighbours of one point (kite cluster: 4 others, its tether particle, the drone).
 const MAX_NEIGHBOURS: usize = 8;

@@ -1,17 +1,17 @@
 //! Physical parameters of the plant, derived once from the [`SystemConfig`] and the
 //! [`PlantOptions`] (the few parameters the configuration does not hold yet).
 //!
-//! Winch (paper eq. 22 at the drum; reference/kps4.md §4 gives the motor side): a drum-side
-//! torque is n times the motor torque and the drum turns n times slower, so the drum-side
+//! Winch (paper eq. 22 at the drum; the configuration holds the motor side, docs/model.md): a
+//! drum-side torque is n times the motor torque and the drum turns n times slower, so the drum-side
 //! inertia is J_w = I n² (0.204 · 6.2² = 7.84 kg m², i.e. J_w/r² = 300.7 kg of equivalent
 //! linear mass) and the viscous friction force c_vf v_ro becomes the torque ν_w ω_w with
 //! ν_w = c_vf r² (30.6 · 0.1615² = 0.798 N m s). The Coulomb friction of the published model
 //! (122 N) is not in the paper's eq. 22 and is left out. The torque limit is r_w F_max.
 
+use super::drone_sizing::size_drone;
 use super::kite::{KiteGeometry, Spring};
 use super::state::{SEGMENTS_RANGE, StateLayout};
 use crate::aero::Polar;
-use crate::analysis::sizing::size_drone;
 use crate::config::SystemConfig;
 use crate::error::{Error, Result, check_positive, check_range};
 
@@ -24,11 +24,11 @@ pub struct PlantOptions {
     pub ground: GroundOptions,
     /// Drag area C_D·A of the drone [m²] (choice: 0.1, the paper neglects drone aerodynamics).
     pub drone_drag_area: f64,
-    /// Drag area C_D·A of the KCU [m²] (reference/kps4.md §3: c_d = 0.3 on a 0.4 m disc).
+    /// Drag area C_D·A of the KCU [m²] (c_d = 0.3 on a 0.4 m disc, docs/model.md).
     pub kcu_drag_area: f64,
     /// Bandwidth k_ω of the winch speed loop [1/s] (ω̇ = k_ω (ω_set − ω) within the limits).
     pub winch_speed_gain: f64,
-    /// Axial stiffness E·A of the bridle lines and kite springs [N] (reference/kps4.md §1:
+    /// Axial stiffness E·A of the bridle lines and kite springs [N] (docs/model.md:
     /// E = 5.5e10 Pa on a 2.5 mm line, 2.70e5 N); a spring of rest length l₀ has k = EA/l₀.
     pub bridle_stiffness: f64,
     /// Aerodynamic forces on or off (off only for conservation tests).
@@ -237,7 +237,7 @@ mod tests {
     #[test]
     fn winch_conversion_to_the_drum_side() {
         let p = PlantParams::new(&SystemConfig::default(), 6, PlantOptions::default()).unwrap();
-        // J = I n² = 0.204 · 6.2², ν = c_vf r² = 30.6 · 0.1615² (reference/kps4.md §4).
+        // J = I n² = 0.204 · 6.2², ν = c_vf r² = 30.6 · 0.1615² (docs/model.md).
         assert!((p.winch_inertia - 7.841_76).abs() < 1e-9);
         assert!((p.winch_friction - 0.798_116_85).abs() < 1e-8);
         assert!((p.winch_inertia / (p.drum_radius * p.drum_radius) - 300.66).abs() < 0.01);

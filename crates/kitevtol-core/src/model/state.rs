@@ -22,6 +22,10 @@ use nalgebra::Vector3;
 /// Smallest and largest number of tether segments the plant supports.
 pub const SEGMENTS_RANGE: (usize, usize) = (1, 64);
 
+/// Largest number of points: n + 5 for the most segments (the n − 1 tether particles, KCU,
+/// four kite points and the drone; buffers of the right-hand side live on the stack).
+pub(crate) const MAX_POINTS: usize = SEGMENTS_RANGE.1 + 5;
+
 /// Index arithmetic of the state vector for `segments` tether segments.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct StateLayout {

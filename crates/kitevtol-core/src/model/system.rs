@@ -10,7 +10,7 @@ use super::jacobian::Coloring;
 use super::kite::{KiteControls, PlateForces, plate_forces};
 use super::link::link_force;
 use super::params::PlantParams;
-use super::state::{SEGMENTS_RANGE, StateLayout, add3, read3};
+use super::state::{MAX_POINTS, StateLayout, add3, read3};
 use super::tether::{segment_drag, spring_tension};
 use super::winch::{WinchInput, WinchModel};
 use crate::frames::body_axes;
@@ -26,9 +26,6 @@ impl<W: Wind + ?Sized> Wind for &W {
         (**self).velocity(position, t)
     }
 }
-
-/// Largest number of points (buffers of the right-hand side live on the stack).
-pub(crate) const MAX_POINTS: usize = SEGMENTS_RANGE.1 + 5;
 
 /// The inputs the controllers drive (held constant between control samples).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -11,9 +11,8 @@ use crate::config::SystemConfig;
 use crate::control::hover::DroneHold;
 use crate::error::{Error, Result};
 use crate::integrate::{Integrator, Stats, Stop};
-use crate::model::equilibrium::mast_state;
 use crate::model::state::{read3, write3};
-use crate::model::{Plant, PlantOptions, PlantParams, hanging_state, parked_state};
+use crate::model::{Plant, PlantOptions, PlantParams, hanging_state, mast_state, parked_state};
 use crate::wind::{Wind, WindField};
 use nalgebra::Vector3;
 

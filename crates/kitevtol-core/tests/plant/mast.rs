@@ -1,10 +1,9 @@
-//! The kite on its mast (SPEC §5): the mast holds the kite while attached, its support force
+//! The kite on its mast (docs/model.md): the mast holds the kite while attached, its support force
 //! says whether the lift exceeds the weight, and a released kite rises in enough wind.
 
 use super::support::{plant, rk4};
 use kitevtol_core::SystemConfig;
-use kitevtol_core::model::PlantOptions;
-use kitevtol_core::model::equilibrium::mast_state;
+use kitevtol_core::model::{PlantOptions, mast_state};
 use nalgebra::Vector3;
 
 /// Support force z after 1 s on the mast, largest displacement of a kite point, rise of the

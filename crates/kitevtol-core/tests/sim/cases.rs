@@ -1,7 +1,6 @@
 //! Runs of the simulator's cases against independent expectations.
 
-use kitevtol_core::analysis::equilibrium::parking_equilibria;
-use kitevtol_core::analysis::point_kite::PointKite;
+use kitevtol_core::analysis::{PointKite, parking_equilibria};
 use kitevtol_core::config::WindProfile;
 use kitevtol_core::sim::{Case, SimOptions, simulate};
 use kitevtol_core::{Error, SystemConfig};
@@ -55,8 +54,8 @@ fn parked_kite_settles_near_the_point_kite_elevation() {
     // Settled: the elevation varies by less than 0.05° over the last 20 s (constant wind; the
     // start is the static equilibrium, so only integration noise and the controller move it).
     assert!(std(&rec.elevation[last..]) < 0.05f64.to_radians());
-    // Within a few degrees of the point kite of SPEC §2 at the settled pitch: the plant
-    // author measured 67.2° vs 65.8°; the models differ (KCU, plates, tether weight/drag).
+    // Within a few degrees of the point kite (eq. 1-4, docs/analysis.md) at the settled pitch:
+    // measured 67.2° vs 65.8°; the models differ (KCU, plates, tether weight/drag).
     assert!((beta - beta_point).abs() < 3f64.to_radians());
     // Heading held at the command 0 within 0.5° (no disturbance in constant wind).
     assert!(psi_max < 0.5f64.to_radians());
@@ -225,7 +224,8 @@ fn heading_controller_holds_the_kite_in_turbulence() {
     assert!(worst < 10f64.to_radians());
 }
 
-/// c1 of the turn-rate law Ψ̇_t cos Θ_t = c1 v_a u_s (SPEC §6, reference/kps4.md §5) from the
+/// c1 of the turn-rate law Ψ̇_t cos Θ_t = c1 v_a u_s (the heading model of eq. 45-60,
+/// docs/control.md) from the
 /// steering case: mean of Ψ̇ cos Θ/(v_a u_s) over 0.5-1.5 s after the step in u_s (the first
 /// 0.5 s is the roll-in of the four-point kite; later the gravity term grows with Ψ_t).
 fn identify_c1(v_w: f64, u_s: f64) -> f64 {
@@ -396,8 +396,7 @@ fn hovering_drone_holds_the_kite_in_wind_with_the_tether_free_of_the_ground() {
     );
     // The start is the static hanging state in this wind and the hold's feed-forward the
     // thrust that holds the drone there (link pull and drag included): the drone stays
-    // within 1e-6 m of its start (measured 4.9e-8 m; before the hanging solve, with only the
-    // tether static, the kite swung and the drone was 2.5 m off in the first 20 s).
+    // within 1e-6 m of its start (measured 4.9e-8 m).
     assert!(worst < 1e-6, "{worst}");
     // The drag blows the hanging kite downwind of the drone (0.89 m), and the link stays
     // taut.

@@ -1,11 +1,14 @@
 //! The point-mass kite of the paper's steady-state analysis (section II, eq. 1-8) and the force
-//! balance along the tangential plane, written as a function of the angle of attack.
+//! balance along the tangential plane, written as a function of the angle of attack. The one
+//! owner of that balance: the equilibria of the analysis (docs/analysis.md) and the first
+//! guess of the plant's initial state ([`super::initial_state`]) are solved from it by
+//! [`super::point_kite_equilibria`].
 //!
 //! The kite sits at elevation β on a straight tether, r = l (cos β, 0, sin β) in W, and moves
 //! radially at v_ro. The apparent wind is v_a = (v_w, 0, 0) − v_ro (cos β, 0, sin β) (eq. 5),
-//! inclined by the **signed** angle λ_a below the horizontal (SPEC §2: positive when reeling out,
-//! negative when reeling in; eq. 8 as printed is unsigned). Drag is along v_a, lift is v_a turned
-//! by +90° towards z_W, weight is (0, 0, −m g). The angle of attack is (eq. 4, 7)
+//! inclined by the **signed** angle λ_a below the horizontal (positive when reeling out,
+//! negative when reeling in; eq. 8 as printed is unsigned, docs/analysis.md). Drag is along
+//! v_a, lift is v_a turned by +90° towards z_W, weight is (0, 0, −m g). The angle of attack is (eq. 4, 7)
 //!
 //! ```text
 //! α = π/2 − λ_a − β + Θ_t,   i.e.   β + λ_a = c := π/2 + Θ_t − α.
@@ -32,8 +35,8 @@
 //! Equilibria with the apparent wind blowing upwind (only possible when v_ro ≥ v_w cos β) are
 //! outside this model and are not searched.
 
-use crate::SystemConfig;
 use crate::aero::Polar;
+use crate::config::SystemConfig;
 use crate::error::{Error, Result};
 use std::f64::consts::FRAC_PI_2;
 

@@ -1,5 +1,7 @@
 //! Drone sizing (paper section II.B, eq. 9-10): the electrical power a multicopter needs to
 //! lift the kite and tether with a given thrust-to-weight margin, and the masses that follow.
+//! A property of the drone model: [`super::PlantParams`] takes the drone mass and T_max from
+//! it; the steady-state analysis re-exports it (`analysis::size_drone`, docs/analysis.md).
 
 use crate::config::{DroneConfig, EnvironmentConfig};
 use crate::error::{Error, Result};
@@ -18,7 +20,7 @@ pub struct DroneSizing {
     pub motor_mass: f64,
     /// Drone mass m_drone = m_0 + m_B + m_M [kg].
     pub drone_mass: f64,
-    /// Largest total thrust T_max = λ (m_drone + m_k + m_t) g [N] (SPEC §5).
+    /// Largest total thrust T_max = λ (m_drone + m_k + m_t) g [N] (docs/model.md).
     pub max_thrust: f64,
 }
 
@@ -106,7 +108,7 @@ pub fn size_drone(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::SystemConfig;
+    use crate::config::SystemConfig;
 
     #[test]
     fn default_sizing_solves_eq9_as_printed() {
@@ -124,7 +126,7 @@ mod tests {
             "{rhs} vs {}",
             s.power
         );
-        // SPEC §3: eq. 9 as printed gives about 5.2 kW, 2.0 kg battery, 1.05 kg motors.
+        // Eq. 9 as printed gives about 5.2 kW, 2.0 kg battery, 1.05 kg motors (docs/analysis.md).
         assert!((s.power - 5200.0).abs() < 100.0, "P = {}", s.power);
         assert!((s.battery_mass - 2.0).abs() < 0.05);
         assert!((s.motor_mass - 1.05).abs() < 0.03);

@@ -1,18 +1,21 @@
-//! Consistent initial states at **full stiffness**: the kite parked at a given tether length
-//! in the plant's wind, and the kite resting on its mast with the tether hanging.
+//! Consistent initial states of the plant at **full stiffness**: the kite parked at a given
+//! tether length in the plant's wind ([`parked_state`]), resting on its mast with the tether
+//! hanging ([`mast_state`]), and hanging from the drone on the link ([`hanging_state`]).
 //!
 //! Method: the static equilibrium (all velocities zero, all accelerations zero) is solved by
 //! pseudo-transient continuation (damped relaxation steps that turn into Newton steps) on the
 //! positions of the free points, with the force residual r_i = m_i a_i from the plant's own
 //! right-hand side and a central finite-difference Jacobian (dense LU, 3 (n + 4) unknowns).
-//! The initial guess is
-//! the straight-tether point-kite parking equilibrium of SPEC §2 (eq. 1-4 with Θ_t = 0, the
-//! top plate's angle-of-attack offset α_0 and the wind at the guessed kite position), with the
-//! kite's body axes in the tangential plane. No stiffness reduction is needed: the
-//! relaxation steps carry the kite to its pitch, the Newton steps converge quadratically. The result is checked by
-//! its residual (≤ 1e-6 N per point) and by integration in the tests.
+//! The initial guess is the straight-tether point-kite parking equilibrium (eq. 1-4, solved by
+//! [`super::point_kite_equilibria`] with the top plate's angle-of-attack offset α_0 as the
+//! pitch and the wind at the guessed kite position; docs/model.md), with the kite's body axes
+//! in the tangential plane. No stiffness reduction is needed: the relaxation steps carry the
+//! kite to its pitch, the Newton steps converge quadratically. The result is checked by its
+//! residual (≤ 1e-6 N per point) and by integration in the tests.
 
 use super::ground::Mast;
+use super::point_kite::PointKite;
+use super::point_kite_equilibria::Scan;
 use super::state::{read3, write3};
 use super::system::Plant;
 use crate::error::{Error, Result};
@@ -76,8 +79,8 @@ pub fn parked_state<W: Wind>(plant: &Plant<W>, tether_length: f64) -> Result<Par
 /// equilibrium (first guess by shooting, [`super::hanging`], then the plant's solver with
 /// drag and the tension-only tether). A very slack tether in strong wind, whose drag is as
 /// large as its tension, can defeat the solver ([`Error::NoSolution`]); solve in calm air then
-/// and let the dynamics blow the tether into shape. Returns the state and the [`Mast`] whose anchors are the kite's points; set
-/// `plant.mast` and `inputs.mast_attached` to hold the kite.
+/// and let the dynamics blow the tether into shape. Returns the state and the [`Mast`] whose
+/// anchors are the kite's points; set `plant.mast` and `inputs.mast_attached` to hold the kite.
 pub fn mast_state<W: Wind>(
     plant: &Plant<W>,
     tether_length: f64,
@@ -244,33 +247,33 @@ fn straight_pose<W: Wind>(
     x
 }
 
-/// Elevation of the straight-tether point kite in parking (SPEC §2, eq. 1-4, Θ_t = 0): the
-/// root of tan β = (L − m g)/D with α = π/2 − β + α_0, found by scanning and bisection; the
-/// wind is taken at the kite's guessed position (two passes). Falls back to 60° if no root.
+/// Elevation [rad] of the straight-tether point kite in parking (eq. 1-4): the highest of the
+/// equilibria of [`super::point_kite_equilibria`] with pitch Θ_t = α_0 (so α = π/2 − β + α_0),
+/// searched over β ∈ [10°, 89°], the kite with its KCU as the point mass. The wind is taken at
+/// the kite's guessed position (two passes, from 60°); 60° stays when there is no wind or no
+/// root.
 fn point_kite_elevation<W: Wind>(p: &PlantRef<'_, W>, tether_length: f64) -> f64 {
     let params = &p.plant.params;
-    let m = params.kcu_mass + params.kite.masses.iter().sum::<f64>();
+    let kite = PointKite {
+        mass: params.kcu_mass + params.kite.masses.iter().sum::<f64>(),
+        area: params.area,
+        air_density: params.air_density,
+        gravity: params.gravity,
+        polar: params.polar.clone(),
+        alpha_min: FRAC_PI_2 - 89f64.to_radians() + params.alpha_zero,
+        alpha_max: FRAC_PI_2 - 10f64.to_radians() + params.alpha_zero,
+    };
+    let scan = Scan::new(&kite, params.alpha_zero);
+    let mut roots = Vec::with_capacity(2);
     let mut beta = 60f64.to_radians();
     for _ in 0..2 {
         let pos = Vector3::new(beta.cos(), 0.0, beta.sin()) * tether_length;
         let vw = p.plant.wind.velocity(&pos, 0.0).norm();
-        let q = 0.5 * params.air_density * vw * vw * params.area;
-        let f = |b: f64| {
-            let alpha = FRAC_PI_2 - b + params.alpha_zero;
-            b.tan() * q * params.polar.cd(alpha) - (q * params.polar.cl(alpha) - m * params.gravity)
-        };
-        let grid: Vec<f64> = (10..=89).map(|d| (d as f64).to_radians()).collect();
-        if let Some(w) = grid.windows(2).rev().find(|w| f(w[0]) * f(w[1]) <= 0.0) {
-            let (mut lo, mut hi) = (w[0], w[1]);
-            for _ in 0..60 {
-                let mid = 0.5 * (lo + hi);
-                if f(lo) * f(mid) <= 0.0 {
-                    hi = mid
-                } else {
-                    lo = mid
-                }
+        if vw > 0.0 {
+            scan.solve(&kite.flow(vw, 0.0), &mut roots);
+            if let Some(top) = roots.last() {
+                beta = top.elevation;
             }
-            beta = 0.5 * (lo + hi);
         }
     }
     beta

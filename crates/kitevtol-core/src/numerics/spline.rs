@@ -1,5 +1,6 @@
-//! Not-a-knot cubic interpolating spline, the interpolation of the kite's polar tables
-//! (reference/kps4.md §2; the same spline as SciPy's `CubicSpline(bc_type="not-a-knot")`).
+//! Not-a-knot cubic interpolating spline (the same spline as SciPy's
+//! `CubicSpline(bc_type="not-a-knot")`); the kite's polar tables are interpolated with it
+//! (docs/model.md).
 
 use crate::error::{Error, Result};
 use nalgebra::{DMatrix, DVector};

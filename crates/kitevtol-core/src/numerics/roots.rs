@@ -1,7 +1,7 @@
-//! Hand-written scalar solvers of the steady-state analysis: Brent's root finder (bracketing,
-//! inverse quadratic interpolation, bisection safeguard) and Brent's minimiser (golden section
-//! with parabolic steps). Both follow R. P. Brent, "Algorithms for Minimization without
-//! Derivatives" (1973), ch. 4 and 5.
+//! Hand-written scalar solvers: Brent's root finder (bracketing, inverse quadratic
+//! interpolation, bisection safeguard) and Brent's minimiser (golden section with parabolic
+//! steps). Both follow R. P. Brent, "Algorithms for Minimization without Derivatives" (1973),
+//! ch. 4 and 5.
 
 /// Golden-section ratio (3 − √5)/2.
 const GOLDEN: f64 = 0.381_966_011_250_105_1;

@@ -18,7 +18,7 @@ FOOT = 0.3048
 
 
 def scipy_series(seed: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The recursion of reference/dryden.md §3 written as transfer functions for lfilter."""
+    """The exact recursion of docs/wind.md written as transfer functions for lfilter."""
     base = 0.177 + 0.000823 * H_FT
     sigma_w = 0.1 * W20
     sigma_u = sigma_w * base**-0.4

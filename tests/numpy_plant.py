@@ -1,5 +1,5 @@
 """An independent NumPy implementation of the plant's right-hand side, written from the model
-equations (SPEC §5, reference/kps4.md §1-4 and the documented choices of kitevtol.model).
+equations (paper section III, docs/model.md and the documented choices of kitevtol.model).
 Used by tests/test_plant_numpy.py (checked against the Rust engine) and benches/realtime.py
 (the SciPy comparison)."""
 
@@ -24,7 +24,7 @@ class NumpyPlant:
         self.mu = t.density * math.pi * t.diameter**2 / 4.0
         self.d_t, self.cd_t = t.diameter, t.drag_coefficient
         self.l_min = 0.1 * n
-        # Four-point kite (kps4.md §1), body axes: x to the nose, y to C, z towards the KCU.
+        # Four-point kite (docs/model.md), body axes: x to the nose, y to C, z towards the KCU.
         hk, hb, wd = k.height, k.bridle_height, k.width
         self.offsets = np.array(
             [[0, 0, 0], [k.nose_offset * wd, 0, -hb], [0, 0, -(hk + hb)], [0, wd / 2, -hb], [0, -wd / 2, -hb]], float

@@ -1,4 +1,4 @@
-"""An independent reference of the steady-state equilibria (SPEC §2) in numpy + SciPy.
+"""An independent reference of the steady-state equilibria (paper eq. 1-8) in numpy + SciPy.
 
 Written from the vector form of the equations, parametrised by the elevation β (the engine
 parametrises by α with a closed-form β(α)): v_a = (v_w, 0, 0) − v_ro (cos β, 0, sin β),

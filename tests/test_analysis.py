@@ -1,4 +1,4 @@
-"""Steady-state analysis (SPEC §2-3): API, paper values, an independent SciPy check, errors,
+"""Steady-state analysis (paper eq. 1-10): API, paper values, an independent SciPy check, errors,
 property tests, and the figures."""
 
 from __future__ import annotations
@@ -28,7 +28,7 @@ def ref() -> Reference:
 
 
 def test_paper_point_values() -> None:
-    # SPEC §2: elevations the paper quotes, read off its figures (to about a degree).
+    # Paper section II: elevations the paper quotes, read off its figures (to about a degree).
     for v_w, v_ro, pitch, paper in [
         (8.0, 0.0, 0.0, 72.0),
         (8.0, 0.5, 0.0, 67.0),
@@ -69,7 +69,7 @@ def test_minimum_wind_matches_scipy_bisection() -> None:
         assert analysis.equilibrium_elevations(v + 1e-5, v_ro, D(pitch_deg)).size >= 1
         assert analysis.equilibrium_elevations(v - 1e-5, v_ro, D(pitch_deg)).size == 0
         assert 0.0 < beta < math.pi / 2
-    # SPEC §2 comparison: paper ≈ 7.9 m/s at Θ_t = 0; ours lower (α up to 30° allowed).
+    # docs/validation.md: paper ≈ 7.9 m/s at Θ_t = 0; ours lower (α up to 30° allowed).
     assert analysis.min_wind_speed()[0] == pytest.approx(6.3771, abs=1e-4)
 
 
@@ -157,7 +157,7 @@ def test_a_kite_too_heavy_to_park_has_no_minimum_wind() -> None:
 
 def test_size_drone_as_printed() -> None:
     s = analysis.size_drone()
-    # SPEC §3: eq. 9 as printed gives about 5.2 kW (the paper states 6.6 kW).
+    # docs/analysis.md: eq. 9 as printed gives about 5.2 kW (the paper states 6.6 kW).
     assert s.power == pytest.approx(5237.7, abs=0.5)
     assert s.battery_mass == pytest.approx(s.power * 180.0 / (130.0 * 3600.0), rel=1e-12)
     assert s.motor_mass == pytest.approx(s.power * 0.2e-3, rel=1e-12)

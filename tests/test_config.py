@@ -94,7 +94,7 @@ def test_unknown_attribute_and_replace() -> None:
 
 
 def test_polar_spline_check_values() -> None:
-    # reference/kps4.md §2: values of the not-a-knot spline through the HYDRA tables.
+    # docs/model.md: values of the not-a-knot spline through the HYDRA tables.
     polar = kitevtol.SystemConfig.default().kite.polar
     alpha = np.radians([0.0, 4.0, 10.0, 20.0, 30.0])
     np.testing.assert_allclose(polar.cl(alpha), [0.2, 0.31292, 0.5741, 1.0, 1.11352], atol=5e-5)

@@ -17,7 +17,7 @@ def test_decision_modes_follow_the_thresholds() -> None:
     assert wind.launch_decision(10.0).mode == "mast"
     d = wind.launch_decision(5.0)
     assert d.mode == "drone"
-    # The drone releases where the shear model gives v_required = 8 m/s (SPEC §4: 114.8 m).
+    # The drone releases where the shear model gives v_required = 8 m/s (eq. 24: 114.8 m).
     assert d.release_altitude == pytest.approx(float(wind.release_altitude(5.0, 8.0)), rel=1e-12)
     assert float(wind.shear_speed(d.release_altitude, 5.0)) == pytest.approx(8.0, abs=1e-9)
     # The parking elevation returned is a root of the parking equilibrium at that wind.
@@ -42,13 +42,13 @@ def test_landing_reel_speed_is_the_edge_of_feasibility() -> None:
     # Bisected to 1e-6 m/s: an equilibrium with β <= 90° exists at v, none 1e-4 m/s faster.
     assert (analysis.equilibrium_elevations(8.0, v, 0.0) <= math.pi / 2).any()
     assert not (analysis.equilibrium_elevations(8.0, v - 1e-4, 0.0) <= math.pi / 2).any()
-    assert v == pytest.approx(-1.6, abs=0.2)  # paper: about -1.6 m/s (SPEC §2)
+    assert v == pytest.approx(-1.6, abs=0.2)  # paper: about -1.6 m/s (Fig. 5)
 
 
 def test_report_rows_are_finite_and_close_where_the_paper_is_reproduced() -> None:
     rows = {r.claim: r for r in report.paper_comparison()}
     assert all(math.isfinite(r.ours) for r in rows.values())
-    # SPEC §2: the quoted elevations come out within about a degree.
+    # docs/validation.md: the quoted elevations come out within about a degree.
     assert abs(rows["parking elevation at v_w = 8 m/s, pitch 0 (highest root)"].ours - 72.0) < 1.0
     assert abs(rows["lowest W20 for h_r = 170 m"].ours - 4.76) < 0.01
 

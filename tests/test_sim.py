@@ -128,9 +128,9 @@ def test_simulation_figure_draws_the_recorded_path() -> None:
 
 @pytest.mark.parametrize("factor", [0.5, 4.0])
 def test_heading_control_tolerates_a_wrong_c1(factor: float) -> None:
-    # SPEC §6: c1 is a multiplicative uncertainty. Parked in the default turbulence for 30 s
+    # Paper, after eq. 60: c1 is a multiplicative uncertainty. Parked in the default turbulence for 30 s
     # with the controller's c1 off by ×0.5 / ×4 (loop gain ×2 / ×¼): measured |Ψ_t| ≤ 1.2° /
-    # 3.0° over 60 s in the README's runs (correct c1: 1.4°); here 30 s; the bound 5° is far below the open loop's > 90°.
+    # 3.0° over 60 s in the runs of docs/control.md (correct c1: 1.4°); here 30 s; the bound 5° is far below the open loop's > 90°.
     r = kitevtol.simulate("parked", duration=30.0, heading={"c1": 0.15 * factor})
     assert np.abs(r.heading).max() < math.radians(5.0)
 

@@ -1,4 +1,4 @@
-"""The wind API: shear (eq. 24), release altitude (SPEC §4), WindField queries and errors."""
+"""The wind API: shear (eq. 24), release altitude (paper IV.A.1), WindField queries and errors."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ from kitevtol.wind import FOOT, WindField, min_w20, release_altitude, shear_spee
 
 
 def test_shear_table_of_the_reference() -> None:
-    # reference/dryden.md §1, factors printed to 3 decimals: tolerance 1e-3.
+    # MIL-F-8785C profile table (docs/wind.md), factors printed to 3 decimals: tolerance 1e-3.
     h = np.array([3, 10, 20, 10 / FOOT, 50, 100, 200, 100 / FOOT, 500, 1000]) * FOOT
     table = [0.612, 0.858, 1.000, 1.101, 1.187, 1.329, 1.471, 1.572, 1.658, 1.800]
     np.testing.assert_allclose(shear_speed(h, 1.0), table, atol=1e-3)
@@ -28,7 +28,7 @@ def test_near_ground_choices_and_uniform_mode() -> None:
 
 
 def test_release_altitude_and_min_w20_reproduce_the_paper() -> None:
-    # SPEC §4: W20 = 5 → 115 m with v_req = 8.0, 126 m (the paper's number) with 8.1; ±1 m.
+    # docs/validation.md: W20 = 5 → 115 m with v_req = 8.0, 126 m (the paper's number) with 8.1; ±1 m.
     assert release_altitude(5.0) == pytest.approx(114.8, abs=1.0)
     assert release_altitude(5.0, v_required=8.1) == pytest.approx(126.0, abs=1.0)
     # W20,min = 4.76 m/s for h_r,max = 170 m (paper); ±0.005 (two decimals printed).

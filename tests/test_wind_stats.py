@@ -1,6 +1,6 @@
-"""Statistical validation of the Dryden turbulence (reference/dryden.md §5).
+"""Statistical validation of the Dryden turbulence (docs/validation.md).
 
-Fixture of dryden.md §5: h = 100 ft, W20 = 7.717 m/s (15 kt), V = 50 m/s, so σ_w = 0.772 m/s,
+Fixture (docs/validation.md): h = 100 ft, W20 = 7.717 m/s (15 kt), V = 50 m/s, so σ_w = 0.772 m/s,
 σ_u = σ_v = 1.324 m/s, L_u = L_v = 154.0 m, L_w = 30.48 m, τ_u = 3.08 s, τ_w = 0.61 s.
 Every record is 2020 s long: Welch with K = 100 Hann segments of 40 s at 50 % overlap. All
 tolerances follow from that record length and are derived next to each assertion; the
@@ -24,13 +24,13 @@ DTS = [0.001, 0.01, 0.05, 0.2]
 
 
 def rho(component: str, tau: np.ndarray, speed: float = V) -> np.ndarray:
-    """Analytic autocorrelation (dryden.md §2)."""
+    """Analytic autocorrelation (docs/wind.md)."""
     s = speed * np.abs(tau) / LENGTH[component]
     return np.exp(-s) if component == "u" else (1 - s / 2) * np.exp(-s)
 
 
 def spectrum(component: str, f: np.ndarray) -> np.ndarray:
-    """One-sided analytic spectrum S(f) = 2π Φ(2πf) [(m/s)²/Hz] (dryden.md §2)."""
+    """One-sided analytic spectrum S(f) = 2π Φ(2πf) [(m/s)²/Hz] (docs/wind.md)."""
     lv = LENGTH[component] / V * 2 * np.pi * f
     s2, lev = SIGMA[component] ** 2, LENGTH[component] / (np.pi * V)
     phi = 2 * s2 * lev / (1 + lv**2) if component == "u" else s2 * lev * (1 + 3 * lv**2) / (1 + lv**2) ** 2
@@ -75,7 +75,7 @@ def record(request: pytest.FixtureRequest) -> tuple[float, dict[str, np.ndarray]
 def test_variance(record: tuple[float, dict[str, np.ndarray]], component: str) -> None:
     dt, data = record
     x = data[component]
-    # Relative standard error of the sample variance over T (dryden.md §5):
+    # Relative standard error of the sample variance over T (docs/validation.md):
     # sqrt(2τ_u/T) for u, sqrt(1.25 τ/T) for v, w; tolerance 4 standard errors
     # (u: 0.22, v: 0.17, w: 0.078 for T = 2020 s).
     tau = LENGTH[component] / V
@@ -93,19 +93,19 @@ def test_welch_spectrum_inside_chi2_bands(record: tuple[float, dict[str, np.ndar
     fc = V / (2 * np.pi * LENGTH[component])
     nu = 2 * K / 1.056  # per bin Ŝ/S ~ χ²_ν/ν (Hann, 50 % overlap)
     lo, hi = stats.chi2.ppf([0.005, 0.995], nu) / nu  # 99 % band: [0.760, 1.276]
-    # Two bands: dryden.md §5's [2Δf, min(10 f_c, f_s/10)] and a wide one up to f_s/10, which
+    # Two bands: the spec band [2Δf, min(10 f_c, f_s/10)] and a wide one up to f_s/10, which
     # the exact expectation (aliasing included) makes as valid and which has many more bins.
     for top in (min(10 * fc, 0.1 / dt), 0.1 / dt):
         band = (f >= 2 * f[1]) & (f <= top)
         n = int(band.sum())
         ratio = s[band] / expected[band]
         outside = int(np.sum((ratio < lo) | (ratio > hi)))
-        # dryden.md §5 asks for ≥ 98 % inside. With few bins (u has 19) that alone would fail
+        # The usual test asks for ≥ 98 % inside. With few bins (u has 19) that alone would fail
         # by chance 17 % of the time, so the allowance is the larger of 2 % and the 99.9 %
         # quantile of Binomial(n, 1 %), the count expected outside a 99 % band.
         allowed = max(0.02 * n, stats.binom.ppf(0.999, n, 0.01))
         assert outside <= allowed, f"{component} dt={dt}: {outside}/{n} bins outside [{lo:.3f}, {hi:.3f}]"
-        # Median ratio within ±5 % (dryden.md §5), or 4 standard errors of the median when
+        # Median ratio within ±5 % (docs/validation.md), or 4 standard errors of the median when
         # the band has few bins: 1.2533·sqrt(2/ν)/sqrt(n/2) (adjacent Hann bins are
         # correlated, so n/2 independent ones).
         tol = max(0.05, 4 * 1.2533 * np.sqrt(2 / nu) / np.sqrt(n / 2))
@@ -127,7 +127,7 @@ def test_autocorrelation(record: tuple[float, dict[str, np.ndarray]], component:
         lag = max(1, round(multiple * tau_l / dt))
         r = autocorr(x, lag)
         expected = float(rho(component, np.array(lag * dt)))
-        # ±4 Bartlett standard errors of the sample autocorrelation (dryden.md §5).
+        # ±4 Bartlett standard errors of the sample autocorrelation (docs/validation.md).
         se = bartlett_se(component, dt, lag, x.size)
         assert abs(r - expected) < 4 * se, f"{component} dt={dt} τ={lag * dt:.3f}: {r:.4f} vs {expected:.4f}"
 

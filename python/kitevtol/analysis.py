@@ -3,7 +3,7 @@
 The kite is a point mass on a straight tether at elevation β, moving radially at the reel
 speed ``v_ro`` (negative: reel-in) in a horizontal wind ``v_w``; its pitch Θ_t relative to the
 tangential plane fixes the angle of attack α = π/2 − λ_a − β + Θ_t with the *signed*
-apparent-wind angle λ_a (SPEC §2). Equilibria are the elevations where the aerodynamic force
+apparent-wind angle λ_a (our reading of eq. 8, docs/analysis.md). Equilibria are the elevations where the aerodynamic force
 and the weight have no moment about the ground station (eq. 1-8) with 0 ≤ α ≤ 30° (config
 ``launch.alpha_min_deg``/``alpha_max_deg``) and a pulling tether. SI units and radians.
 
@@ -67,7 +67,7 @@ class EquilibriumMap:
 
 @dataclasses.dataclass(frozen=True)
 class DroneSizing:
-    """Drone sizing of eq. 9-10 (SPEC §3), eq. 9 solved exactly as printed."""
+    """Drone sizing of eq. 9-10 (docs/analysis.md), eq. 9 solved exactly as printed."""
 
     power: float
     """Required electrical power P [W]."""

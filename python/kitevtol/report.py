@@ -1,7 +1,8 @@
-"""The analysis summary: the paper's reported numbers beside ours (SPEC §2-4).
+"""The analysis summary: the paper's reported numbers beside ours (paper sections II and IV.A;
+docs/validation.md).
 
-Each row names a claim of the paper, the paper's value and ours, so the comparison in the
-README and in ``kitevtol analyze`` is computed, never typed in.
+Each row names a claim of the paper, the paper's value and ours, so the comparison in
+docs/validation.md and in ``kitevtol analyze`` is computed, never typed in.
 """
 
 from __future__ import annotations
@@ -36,7 +37,7 @@ def _first(roots: np.ndarray, pick: str = "low") -> float:
 
 
 def paper_comparison(config: SystemConfig | None = None, sizing: analysis.DroneSizing | None = None) -> list[Row]:
-    """Every number of SPEC §2-4 that the steady-state toolkit can reproduce, paper vs ours
+    """Every number of the paper's sections II and IV.A that the steady-state toolkit can reproduce, paper vs ours
     (``sizing``: the drone sizing of ``config`` if already computed)."""
     cfg = resolve(config)
     rows: list[Row] = []

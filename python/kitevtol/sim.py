@@ -189,7 +189,7 @@ def simulate(
 
 
 def identify_c1(result: SimulationResult, start: float, end: float) -> float:
-    """c1 [rad/m] of the turn-rate law Ψ̇_t cos Θ_t = c1 v_a u_s (SPEC §6) from a steering
+    """c1 [rad/m] of the turn-rate law Ψ̇_t cos Θ_t = c1 v_a u_s (paper eq. 56) from a steering
     run: the mean of Ψ̇ cos Θ/(v_a u_s) over samples with ``start ≤ t ≤ end`` (Ψ̇ by central
     differences), using only samples with u_s ≠ 0."""
     t, psi = result.t, np.unwrap(result.heading)

@@ -1,5 +1,5 @@
 """The wind: MIL-F-8785C shear (paper eq. 24), release altitude (paper IV.A.1, Fig. 9) and
-Dryden turbulence, all computed in the Rust engine (SPEC §4, reference/dryden.md).
+Dryden turbulence, all computed in the Rust engine (docs/wind.md).
 
 Heights are metres above ground, speeds m/s, times s. The W frame has x downwind, z up:
 the mean wind is ``(U(z), 0, 0)`` and the gusts are u along the mean wind, v crosswind,
@@ -40,7 +40,7 @@ def shear_speed(h: npt.ArrayLike, w20: float, config: SystemConfig | None = None
 def release_altitude(
     w20: npt.ArrayLike, v_required: float = 8.0, config: SystemConfig | None = None
 ) -> npt.NDArray[np.float64]:
-    """Release altitude h_r [m] where the log law predicts ``v_required`` [m/s] (SPEC §4).
+    """Release altitude h_r [m] where the log law predicts ``v_required`` [m/s] (paper IV.A.1).
 
     h_r(W20) = z0·exp(ln(20 ft/z0)·v_required/W20); above 1000 ft (304.8 m) this extrapolates
     the log law, as the paper's Fig. 9 does. z0 from ``config`` (default 0.15 ft).
@@ -64,7 +64,7 @@ def turbulence_series(
     at ``speed`` [m/s] through the frozen field, sampled every ``dt`` [s] for ``duration`` [s].
 
     Returns ``(t, u, v, w)``, floor(duration/dt) + 1 samples. The exact discretisation of
-    reference/dryden.md §3 makes variance, spectrum and autocorrelation right for any ``dt``.
+    docs/wind.md makes variance, spectrum and autocorrelation right for any ``dt``.
     The same ``seed`` gives the same bits on every run. ``speed = 0`` gives a frozen gust.
     """
     return _core.wind_turbulence_series(
@@ -79,7 +79,7 @@ class WindField:
     generated at construction (seeded, the same bits for any thread count) and queries are
     pure lookups.
 
-    Design (see the README section "Wind"): ``levels`` heights spaced geometrically between
+    Design (see docs/wind.md): ``levels`` heights spaced geometrically between
     ``level_min`` and ``level_max`` each carry independent unit-variance Dryden processes for
     u, v, w, stored over the frozen-field coordinate s = t − x/V_k (Taylor's hypothesis: the
     field is advected downwind at V_k). A query blends the two levels around z with the
@@ -156,7 +156,7 @@ class LaunchDecision:
 
 
 def launch_decision(w20: float, config: SystemConfig | None = None, pitch: float = 0.0) -> LaunchDecision:
-    """How to launch and land in a measured reference wind ``w20`` [m/s] (SPEC §2, §4).
+    """How to launch and land in a measured reference wind ``w20`` [m/s] (paper section VI; docs/analysis.md).
 
     1. W20 ≥ ``config.launch.w20_mast_min`` (8 m/s): launch from the mast; the kite parks at
        h_r,min = ``launch.release_altitude_min`` (100 m).

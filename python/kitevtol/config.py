@@ -97,7 +97,7 @@ class PolarConfig(_Section):
 
 @dataclasses.dataclass(slots=True)
 class KiteConfig(_Section):
-    """The HYDRA kite and its KCU (reference/kps4.md); masses in kg, lengths in m."""
+    """The HYDRA kite and its KCU (docs/model.md); masses in kg, lengths in m."""
 
     area: float
     mass: float
@@ -134,7 +134,7 @@ class TetherConfig(_Section):
 
 @dataclasses.dataclass(slots=True)
 class WinchConfig(_Section):
-    """The ground-station winch, motor side as published (reference/kps4.md §4)."""
+    """The ground-station winch, motor side as published (drum side: docs/model.md)."""
 
     drum_radius: float
     gear_ratio: float

@@ -93,7 +93,7 @@ def test_welch_spectrum_inside_chi2_bands(record: tuple[float, dict[str, np.ndar
     fc = V / (2 * np.pi * LENGTH[component])
     nu = 2 * K / 1.056  # per bin Ŝ/S ~ χ²_ν/ν (Hann, 50 % overlap)
     lo, hi = stats.chi2.ppf([0.005, 0.995], nu) / nu  # 99 % band: [0.760, 1.276]
-    # Two bands: the spec band [2Δf, min(10 f_c, f_s/10)] and a wide one up to f_s/10, which
+    # Two bands: the test band [2Δf, min(10 f_c, f_s/10)] and a wide one up to f_s/10, which
     # the exact expectation (aliasing included) makes as valid and which has many more bins.
     for top in (min(10 * fc, 0.1 / dt), 0.1 / dt):
         band = (f >= 2 * f[1]) & (f <= top)

@@ -17,7 +17,7 @@ pub const TETHER_LENGTH: f64 = 100.0;
 pub enum Case {
     /// Parked kite, winch held (speed set-point 0).
     Parked,
-    /// Reel-out at 1 m/s (`WinchInput::Speed(1.0)`).
+    /// Reel-out at 1 m/s (`WinchInput::DriveSpeed(1.0)`).
     ReelOut,
 }
 
@@ -113,8 +113,8 @@ pub fn whole_run(
 ) -> RunResult {
     let plant = &mut s.plant;
     plant.inputs.winch = match case {
-        Case::Parked => WinchInput::Speed(0.0),
-        Case::ReelOut => WinchInput::Speed(1.0),
+        Case::Parked => WinchInput::DriveSpeed(0.0),
+        Case::ReelOut => WinchInput::DriveSpeed(1.0),
     };
     plant.inputs.kite.steering = 0.0;
     let dt = 1.0 / control_hz;

@@ -28,6 +28,12 @@ pub enum Error {
     /// Reading or writing a file failed.
     #[error("{0}")]
     Io(String),
+    /// The caller asked a long computation to stop (Ctrl-C from Python), at time `t` [s].
+    #[error("interrupted at t = {t:.4} s")]
+    Interrupted {
+        /// Simulation time reached [s].
+        t: f64,
+    },
 }
 
 /// Result with the engine's [`Error`].

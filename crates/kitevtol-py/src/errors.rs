@@ -33,6 +33,9 @@ fn build(py: Python<'_>, err: &Error) -> PyResult<PyErr> {
                 .call1((message, *t, reason.as_str()))?
         }
         Error::Io(_) => module.getattr("KitevtolError")?.call1((message,))?,
+        Error::Interrupted { .. } => {
+            return Ok(pyo3::exceptions::PyKeyboardInterrupt::new_err(message));
+        }
     };
     Ok(PyErr::from_value(instance))
 }

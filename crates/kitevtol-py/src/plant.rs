@@ -125,7 +125,7 @@ impl Plant {
     ) -> PyResult<()> {
         let winch = match winch_torque {
             Some(m) => WinchInput::Torque(finite("winch_torque", m)?),
-            None => WinchInput::Speed(finite("winch_speed", winch_speed)?),
+            None => WinchInput::DriveSpeed(finite("winch_speed", winch_speed)?),
         };
         self.inner.inputs = PlantInputs {
             winch,

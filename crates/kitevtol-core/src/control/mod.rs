@@ -1,8 +1,23 @@
-//! Controllers of the paper's section IV (SPEC §6). Each is a small discrete-time controller
-//! with its own state, called at the control rate; its output is held (zero-order hold)
-//! until the next call.
+//! Controllers of the paper's section IV (docs/control.md). Each is a discrete-time
+//! [`Controller`]: it owns its state, is called once per control sample with what it senses,
+//! and its output is held (zero-order hold) until the next call. The plant never reads a
+//! controller, and a controller never integrates the plant.
 
 pub mod heading;
+pub mod hover;
+pub mod winch_speed;
 
 pub use heading::{HeadingController, HeadingParams};
-pub mod hover;
+pub use winch_speed::{WinchSpeedController, WinchSpeedInput, WinchSpeedParams};
+
+/// The shape every controller shares: discrete time, own state, zero-order hold.
+pub trait Controller {
+    /// What the controller reads at a sample: its references and the measurements.
+    type Input;
+    /// What it commands; the caller holds it constant over the sample.
+    type Output;
+
+    /// Advances the controller over one sample of length `dt` [s] from `input` (measured at
+    /// the sample's start) and returns the command for that sample.
+    fn update(&mut self, dt: f64, input: &Self::Input) -> Self::Output;
+}

@@ -164,6 +164,18 @@ impl<W: Wind> Plant<W> {
         e
     }
 
+    /// Tension of tether segment 1 at the winch ‖F_s,1‖ [N] (the same number as
+    /// [`PlantOutputs::tether_force`], without a right-hand side evaluation).
+    pub fn winch_tension(&self, x: &[f64]) -> f64 {
+        let p = &self.params;
+        let lay = p.layout;
+        let seg = p.segment_length(p.drum_radius * x[lay.theta()]);
+        let (k, c) = (p.tether_stiffness / seg, p.tether_damping / seg);
+        let zero = Vector3::zeros();
+        let (p0, v0) = (read3(x, lay.pos(0)), read3(x, lay.vel(0)));
+        spring_tension(&zero, &p0, &zero, &v0, seg, k, c, true).0
+    }
+
     /// Tension of every tether segment [N] (segment 1 at the winch first) into `out`
     /// (len ≥ n).
     pub fn segment_tensions(&self, x: &[f64], out: &mut [f64]) {

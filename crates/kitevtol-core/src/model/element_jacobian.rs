@@ -457,7 +457,7 @@ mod tests {
             check(worst(&p, 0.0, &x0, 2e-6, 0.0), "torque");
             p.inputs.link_attached = true;
             p.inputs.thrust = Vector3::new(0.0, 0.0, 500.0);
-            p.inputs.winch = WinchInput::Speed(1.0);
+            p.inputs.winch = WinchInput::DriveSpeed(1.0);
             p.inputs.kite.steering = 0.3;
             let mut x = disturbed(&x0);
             x[lay.pos(lay.drone()) + 2] = -0.05;

@@ -46,7 +46,7 @@ const MAX_ITERATIONS: [usize; 2] = [200, 1000];
 pub fn parked_state<W: Wind>(plant: &Plant<W>, tether_length: f64) -> Result<ParkedState> {
     crate::error::check_positive("tether_length", tether_length, 1e5)?;
     let mut p = plant.clone_without_supports();
-    p.inputs.winch = super::winch::WinchInput::Speed(0.0);
+    p.inputs.winch = super::winch::WinchInput::DriveSpeed(0.0);
     let beta = point_kite_elevation(&p, tether_length);
     let mut x0 = straight_pose(&p, tether_length, tether_length, beta);
     // Turn the guess downwind: the azimuth of the wind at the guessed kite position.
@@ -93,7 +93,7 @@ pub fn mast_state<W: Wind>(
         ));
     }
     let mut p = plant.clone_without_supports();
-    p.inputs.winch = super::winch::WinchInput::Speed(0.0);
+    p.inputs.winch = super::winch::WinchInput::DriveSpeed(0.0);
     let beta = kcu.z.atan2(kcu.x.hypot(kcu.y));
     let mut x0 = straight_pose(&p, tether_length, chord, beta);
     rotate_about_z(&mut x0, p.layout().drone(), kcu.y.atan2(kcu.x));
@@ -130,7 +130,7 @@ pub fn mast_state<W: Wind>(
 pub fn hanging_state<W: Wind>(plant: &Plant<W>, x0: &[f64]) -> Result<(ParkedState, Vector3<f64>)> {
     let mut p = plant.clone_without_supports();
     p.inputs.link_attached = true;
-    p.inputs.winch = super::winch::WinchInput::Speed(0.0);
+    p.inputs.winch = super::winch::WinchInput::DriveSpeed(0.0);
     p.inputs.thrust = Vector3::zeros();
     let lay = p.layout();
     let solved = solve_in_stages(&mut p, x0.to_vec(), 0..lay.drone())?;

@@ -209,7 +209,7 @@ pub(crate) mod tests {
             // Link pulling, drone in the ground, reel-out, steering, away from equilibrium.
             p.inputs.link_attached = true;
             p.inputs.thrust = Vector3::new(0.0, 0.0, 500.0);
-            p.inputs.winch = WinchInput::Speed(1.0);
+            p.inputs.winch = WinchInput::DriveSpeed(1.0);
             p.inputs.kite.steering = 0.3;
             let mut x = disturbed(&x0);
             let lay = p.layout();

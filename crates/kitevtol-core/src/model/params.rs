@@ -26,7 +26,8 @@ pub struct PlantOptions {
     pub drone_drag_area: f64,
     /// Drag area C_D·A of the KCU [m²] (reference/kps4.md §3: c_d = 0.3 on a 0.4 m disc).
     pub kcu_drag_area: f64,
-    /// Bandwidth k_ω of the winch speed loop [1/s] (ω̇ = k_ω (ω_set − ω) within the limits).
+    /// Bandwidth k_ω of the drive's inner speed loop [1/s] (ω̇ = k_ω (ω_set − ω) within the
+    /// limits; only for the plant option `WinchInput::DriveSpeed`).
     pub winch_speed_gain: f64,
     /// Axial stiffness E·A of the bridle lines and kite springs [N] (reference/kps4.md §1:
     /// E = 5.5e10 Pa on a 2.5 mm line, 2.70e5 N); a spring of rest length l₀ has k = EA/l₀.
@@ -134,7 +135,7 @@ pub struct PlantParams {
     pub winch_max_torque: f64,
     /// Largest drum speed v_max/r_w [rad/s].
     pub winch_max_omega: f64,
-    /// Largest drum acceleration a_max/r_w [rad/s²] (speed loop only).
+    /// Largest drum acceleration a_max/r_w [rad/s²] (speed controllers only).
     pub winch_max_alpha: f64,
     /// Drone mass m_drone from the sizing (eq. 9-10) [kg].
     pub drone_mass: f64,

@@ -33,7 +33,7 @@ pub(crate) const MAX_POINTS: usize = SEGMENTS_RANGE.1 + 5;
 /// The inputs the controllers drive (held constant between control samples).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlantInputs {
-    /// Winch torque or speed set-point.
+    /// Motor torque M_c at the drum, or the drive's inner speed loop (`WinchInput`).
     pub winch: WinchInput,
     /// Kite steering u_s and depower α_dp.
     pub kite: KiteControls,
@@ -48,7 +48,8 @@ pub struct PlantInputs {
 }
 
 impl Default for PlantInputs {
-    /// Winch held (speed set-point 0), no steering, no thrust, link detached, mast released.
+    /// Winch held by the drive's speed loop (set-point 0), no steering, no thrust, link
+    /// detached, mast released.
     fn default() -> Self {
         Self {
             winch: WinchInput::default(),
@@ -392,7 +393,7 @@ mod tests {
         x[lay.pos(lay.drone()) + 2] = -0.1; // in the ground
         plant.inputs.link_attached = true;
         plant.inputs.thrust = Vector3::new(0.0, 0.0, 1e3);
-        plant.inputs.winch = WinchInput::Speed(1.0);
+        plant.inputs.winch = WinchInput::DriveSpeed(1.0);
         let mut dx = vec![0.0; plant.dim()];
         let before = ALLOCATIONS.with(|c| c.get());
         for k in 0..100 {
@@ -421,7 +422,7 @@ mod tests {
             .unwrap()
             .state;
         let mut plant = Plant::new(params, &field);
-        plant.inputs.winch = WinchInput::Speed(1.0);
+        plant.inputs.winch = WinchInput::DriveSpeed(1.0);
         let n = plant.dim();
         let (mut dx, mut jac, mut scratch) = (vec![0.0; n], vec![0.0; n * n], vec![0.0; 2 * n]);
         plant.rhs(0.0, &x, &mut dx);

@@ -1,22 +1,24 @@
-//! What each case does at a control sample: the winch input and the steering input.
+//! What each case does at a control sample: the winch torque (from the winch speed
+//! controller) and the steering input.
 
 use serde::{Deserialize, Serialize};
 
 use super::SimOptions;
 use super::sense::Sensed;
-use crate::control::HeadingController;
 use crate::control::hover::DroneHold;
+use crate::control::{Controller, HeadingController, WinchSpeedController, WinchSpeedInput};
 use crate::model::WinchInput;
+use crate::model::winch::WinchModel;
 use nalgebra::Vector3;
 
 /// The simulated cases.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Case {
-    /// Winch held (speed set-point 0), heading controller on.
+    /// Winch held (speed set-point 0 of the winch speed controller), heading controller on.
     Parked,
-    /// Winch reels out at `reel_speed` (through the plant's speed loop and its ramp limits),
-    /// heading controller on.
+    /// Winch reels out at `reel_speed` (the winch speed controller within the drive's speed
+    /// and acceleration limits), heading controller on.
     ReelOut,
     /// Winch held; heading control until `steering_delay`, then the constant `steering`
     /// input, open loop.
@@ -42,6 +44,7 @@ impl Case {
 pub(super) struct CaseControl {
     case: Case,
     heading: HeadingController,
+    winch: WinchSpeedController,
     dt: f64,
     reel_speed: f64,
     steering: f64,
@@ -58,16 +61,18 @@ pub(super) struct CaseInputs {
 }
 
 impl CaseControl {
-    /// The controller of `options.case`, its heading reference starting at `y.heading`.
-    /// `hover` is the drone position hold of the hover case.
+    /// The controller of `options.case` for the drum `drum`, its heading reference starting
+    /// at `y.heading`. `hover` is the drone position hold of the hover case.
     pub(super) fn new(
         options: &SimOptions,
+        drum: WinchModel,
         y: &Sensed,
         hover: Option<DroneHold>,
     ) -> crate::Result<Self> {
         Ok(Self {
             case: options.case,
             heading: HeadingController::new(options.heading, y.heading)?,
+            winch: WinchSpeedController::new(options.winch_speed, drum)?,
             dt: 1.0 / options.control_rate,
             reel_speed: options.reel_speed,
             steering: options.steering,
@@ -81,10 +86,18 @@ impl CaseControl {
     /// warm-up: winch held, the controllers of the case on, no open-loop steering yet).
     pub(super) fn update(&mut self, t: f64, y: &Sensed) -> CaseInputs {
         let v_a = y.apparent_speed;
-        let winch = match self.case {
-            Case::ReelOut if t >= 0.0 => WinchInput::Speed(self.reel_speed),
-            _ => WinchInput::Speed(0.0),
+        let set_point = match self.case {
+            Case::ReelOut if t >= 0.0 => self.reel_speed,
+            _ => 0.0,
         };
+        let winch = WinchInput::Torque(self.winch.update(
+            self.dt,
+            &WinchSpeedInput {
+                set_point,
+                omega: y.drum_speed,
+                tension: y.tether_force,
+            },
+        ));
         if let Some(hold) = self.hover.as_mut() {
             let thrust = hold.update(self.dt, &y.drone_position, &y.drone_velocity);
             return CaseInputs {

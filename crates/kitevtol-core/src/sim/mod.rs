@@ -17,13 +17,13 @@ pub mod sense;
 
 pub use cases::Case;
 pub use record::Record;
-pub use run::{SimResult, simulate};
+pub use run::{SimResult, simulate, simulate_observed};
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::config::path_error;
-use crate::control::HeadingParams;
+use crate::control::{HeadingParams, WinchSpeedParams};
 use crate::error::{Error, Result, check_positive, check_range};
 use crate::integrate::IntegratorOptions;
 
@@ -94,6 +94,8 @@ pub struct SimOptions {
     pub heading_command: f64,
     /// Heading controller parameters.
     pub heading: HeadingParams,
+    /// Winch speed controller parameters.
+    pub winch_speed: WinchSpeedParams,
     /// Integrator (default ROS34PW2, rtol = atol = 1e-3).
     pub integrator: IntegratorOptions,
 }
@@ -115,6 +117,7 @@ impl Default for SimOptions {
             heading_command: 0.0,
             hover_height: 30.0,
             heading: HeadingParams::default(),
+            winch_speed: WinchSpeedParams::default(),
             integrator: IntegratorOptions::default(),
         }
     }
@@ -201,6 +204,7 @@ impl SimOptions {
             check_positive("hover_height", self.hover_height, max_height)?;
         }
         self.heading.validate()?;
+        self.winch_speed.validate()?;
         self.integrator.validate()
     }
 

@@ -49,6 +49,17 @@ pub struct SimResult {
 
 /// Runs `options.case` on the system `config` (both validated here).
 pub fn simulate(config: &SystemConfig, options: &SimOptions) -> Result<SimResult> {
+    simulate_observed(config, options, &mut |_| true)
+}
+
+/// [`simulate`], calling `observer` with the simulated time [s] (warm-up included) after
+/// every control sample; when it returns `false` the run stops with [`Error::Interrupted`].
+/// The Python bindings use it to see Ctrl-C and to draw progress.
+pub fn simulate_observed(
+    config: &SystemConfig,
+    options: &SimOptions,
+    observer: &mut dyn FnMut(f64) -> bool,
+) -> Result<SimResult> {
     config.validate()?;
     options.validate()?;
     let start = Instant::now();
@@ -93,7 +104,8 @@ pub fn simulate(config: &SystemConfig, options: &SimOptions) -> Result<SimResult
     let dt = 1.0 / options.control_rate;
     let npos = 3 * lay.points();
     let mut record = Record::with_capacity((n - n_w) / decimation + 1, lay.points());
-    let mut control = CaseControl::new(options, &sense(&plant, 0.0, &x0), hover)?;
+    let drum = *plant.winch();
+    let mut control = CaseControl::new(options, drum, &sense(&plant, 0.0, &x0), hover)?;
     let kite_wind =
         |t: f64, y: &crate::model::PlantOutputs| wind.velocity(&y.kite_position, t).norm();
     for k in 0..n {
@@ -150,6 +162,9 @@ pub fn simulate(config: &SystemConfig, options: &SimOptions) -> Result<SimResult
         }
         if finished {
             break;
+        }
+        if !observer(t_now) {
+            return Err(Error::Interrupted { t: t_now - warmup });
         }
     }
     let wall_time = start.elapsed().as_secs_f64();

@@ -1,6 +1,7 @@
 //! What the heading controller senses at each control sample, computed from the state
 //! alone (no right-hand side evaluation): heading Ψ_t and pitch Θ_t of the kite (eq. 50,
-//! from the particles as in [`crate::model::PlantOutputs`]) and the apparent wind speed at B.
+//! from the particles as in [`crate::model::PlantOutputs`]), the apparent wind speed at B, the
+//! drone's position and velocity, the drum speed and the tether force at the drum.
 
 use crate::model::Plant;
 use crate::model::attitude::{Attitude, attitude};
@@ -21,6 +22,10 @@ pub struct Sensed {
     pub drone_position: Vector3<f64>,
     /// See `drone_position`.
     pub drone_velocity: Vector3<f64>,
+    /// Drum speed ω_w [rad/s] (eq. 22).
+    pub drum_speed: f64,
+    /// Tether force at the drum ‖F_s,1‖ [N].
+    pub tether_force: f64,
 }
 
 /// Measurements at time `t` [s] for state `x`; the same numbers as `plant.outputs(t, x)`
@@ -36,6 +41,8 @@ pub fn sense<W: Wind>(plant: &Plant<W>, t: f64, x: &[f64]) -> Sensed {
         apparent_speed: va.norm(),
         drone_position: read3(x, lay.pos(lay.drone())),
         drone_velocity: read3(x, lay.vel(lay.drone())),
+        drum_speed: x[lay.omega()],
+        tether_force: plant.winch_tension(x),
     }
 }
 
@@ -58,6 +65,8 @@ mod tests {
         let y = plant.outputs(1.0, &x);
         let s = sense(&plant, 1.0, &x);
         assert_eq!(s.heading, y.heading);
+        assert_eq!(s.tether_force, y.tether_force);
+        assert_eq!(s.drum_speed * plant.params.drum_radius, y.reel_speed);
         assert_eq!(s.pitch, y.pitch);
         assert_eq!(s.apparent_speed, y.apparent_wind.norm());
         assert_eq!(s.drone_position, y.drone_position);

@@ -36,7 +36,7 @@ fn reel_out(sys: &dyn OdeSystem, x0: &[f64], o: &IntegratorOptions, seconds: f64
 fn setup() -> (Plant<UniformWind>, Vec<f64>) {
     let mut p = plant(&SystemConfig::default(), 6, PlantOptions::default(), 10.0);
     let x0 = parked_state(&p, 100.0).unwrap().state;
-    p.inputs.winch = WinchInput::Speed(1.0);
+    p.inputs.winch = WinchInput::DriveSpeed(1.0);
     (p, x0)
 }
 

@@ -10,7 +10,7 @@ fn reel_out_at_one_metre_per_second() {
     let cfg = SystemConfig::default();
     let mut p = plant(&cfg, 6, PlantOptions::default(), 10.0);
     let mut x = parked_state(&p, 100.0).unwrap().state;
-    p.inputs.winch = WinchInput::Speed(1.0);
+    p.inputs.winch = WinchInput::DriveSpeed(1.0);
     let mut speeds = Vec::new();
     rk4(&p, 0.0, &mut x, 2e-4, 25_000, |t, x| {
         if (t * 1e4).round() as i64 % 5000 == 0 {

@@ -73,9 +73,11 @@ fn reel_out_tracks_the_imposed_speed() {
     };
     let r = simulate(&cfg, &options).unwrap();
     let rec = &r.record;
-    // After the ramp (≤ 1 s: 4 m/s² limit and the 20 1/s speed loop) the reel speed is the
-    // set-point within 1e-3 m/s and the length grows at that rate: from t = 5 s to 20 s by
-    // 15 m within 1 cm (the speed loop is exact once the ramp is over, README "Plant model").
+    // After the ramp (≤ 1 s: 4 m/s² limit and the 10 1/s winch speed controller) the reel
+    // speed is the set-point within 5e-3 m/s: the torque is held over each 50 ms sample while
+    // the tether force changes, and a change ΔF moves the drum speed by r_w² ΔF Δt / J_w
+    // (1.7e-4 m/s per 10 N; measured 2.9e-3 m/s worst). The length grows at the set-point:
+    // from t = 5 s to 20 s by 15 m within 1 cm (measured 15.002 m).
     let i5 = 5 * 20;
     let worst = rec.reel_speed[i5..]
         .iter()
@@ -87,8 +89,8 @@ fn reel_out_tracks_the_imposed_speed() {
         rec.elevation.last().unwrap().to_degrees(),
         rec.winch_force.last().unwrap()
     );
-    assert!(worst < 1e-3);
-    assert!((grown - 15.0).abs() < 0.01);
+    assert!(worst < 5e-3, "{worst}");
+    assert!((grown - 15.0).abs() < 0.01, "{grown}");
     // The kite keeps flying: heading within 2° of zenith.
     assert!(rec.heading.iter().all(|h| h.abs() < 2f64.to_radians()));
 }

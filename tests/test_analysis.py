@@ -138,15 +138,24 @@ def test_hostile_configs_raise_config_error() -> None:
         ({"kite": {"area": -10.0}}, "kite.area"),
         ({"kite": {"mass": -1.0}}, "kite.mass"),
         ({"environment": {"air_density": float("nan")}}, "environment.air_density"),
-        ({"launch": {"alpha_min_deg": 10.0, "alpha_max_deg": 10.0}}, "launch.alpha_max_deg"),
     ]:
+        # Refused by replace itself, before any analysis sees it.
         with pytest.raises(ConfigError) as e:
-            analysis.parking_elevations(8.0, 0.0, base.replace(**changes))
+            base.replace(**changes)
         assert e.value.field == field
-    unsorted = base.replace(kite={"polar": {"alpha_cl_deg": [-180, -160, -90, -20, -10, -5, 0, 40, 20, 90, 160, 180]}})
+    with pytest.raises(ConfigError) as e:
+        base.replace(kite={"polar": {"alpha_cl_deg": [-180, -160, -90, -20, -10, -5, 0, 40, 20, 90, 160, 180]}})
+    assert e.value.field == "kite.polar.alpha_cl_deg[8]"
+    # An empty angle-of-attack window is a valid configuration but no point kite.
+    with pytest.raises(ConfigError) as e:
+        analysis.parking_elevations(8.0, 0.0, base.replace(launch={"alpha_min_deg": 10.0, "alpha_max_deg": 10.0}))
+    assert e.value.field == "launch.alpha_max_deg"
+    # A configuration changed in place behind the checks is still refused at first use.
+    unsorted = kitevtol.SystemConfig.default()
+    unsorted.kite.polar.alpha_cl_deg[7:9] = [40.0, 20.0]
     with pytest.raises(ConfigError) as e:
         analysis.reel_map([8.0], [0.0], config=unsorted)
-    assert "alpha_cl_deg" in e.value.field
+    assert e.value.field == "kite.polar.alpha_cl_deg[8]"
 
 
 def test_a_kite_too_heavy_to_park_has_no_minimum_wind() -> None:

@@ -50,6 +50,33 @@ def test_toml_round_trip(tmp_path) -> None:
     cfg.to_toml(path)
     back = kitevtol.SystemConfig.from_toml(path)
     assert back == cfg
+    # The engine reads the commented file too (same schema, comments ignored).
+    assert kitevtol.SystemConfig.from_dict(json.loads(_core.config_from_toml(path.read_text()))) == cfg
+
+
+def test_commented_toml_lists_unit_and_engine_range_of_every_field() -> None:
+    text = kitevtol.SystemConfig.default().commented_toml()
+    lines = text.splitlines()
+    assignments = [i for i, line in enumerate(lines) if " = " in line and not line.startswith("#")]
+    assert len(assignments) == 64  # every number, word and table of the eight sections
+    for i in assignments:
+        assert lines[i - 1].startswith("# allowed: ") and lines[i - 2].startswith("# "), lines[i]
+    i = lines.index("area = 10.18")
+    assert lines[i - 2] == "# Projected reference area S_k [m²]" and lines[i - 1] == "# allowed: in (0, 1000]"
+    i = lines.index('near_ground = "hold"')
+    assert lines[i - 1] == "# allowed: one of `hold` or `taper`"
+
+
+def test_toml_syntax_errors_carry_line_and_column(tmp_path) -> None:
+    path = tmp_path / "bad.toml"
+    path.write_text("[kite]\narea = = 3\n")
+    with pytest.raises(kitevtol.ConfigError) as info:
+        kitevtol.SystemConfig.from_toml(path)
+    assert info.value.field == "toml" and "line 2, column 8" in str(info.value)
+    path.write_text('[kite]\narea = "abc"\n')
+    with pytest.raises(kitevtol.ConfigError) as info:
+        kitevtol.SystemConfig.from_toml(path)
+    assert info.value.field == "kite.area" and "documented type" not in str(info.value)
 
 
 def test_partial_toml_takes_defaults(tmp_path) -> None:
@@ -73,13 +100,53 @@ def test_partial_toml_takes_defaults(tmp_path) -> None:
     ],
 )
 def test_bad_fields_raise_config_error_naming_them(change, field) -> None:
+    # The mistake is reported where it is made: at the assignment, naming the field, and
+    # the section keeps its old (valid) value.
     cfg = kitevtol.SystemConfig.default()
-    change(cfg)
     with pytest.raises(kitevtol.ConfigError) as info:
-        cfg.validate()
+        change(cfg)
     assert info.value.field == field
-    assert isinstance(info.value, ValueError)
+    assert isinstance(info.value, ValueError) and isinstance(info.value, kitevtol.KitevtolError)
     assert field in str(info.value)
+    assert cfg == kitevtol.SystemConfig.default()
+    cfg.validate()
+
+
+@pytest.mark.parametrize(
+    ("change", "field", "allowed"),
+    [
+        (lambda c: c.replace(wind={"w20": -3.0}), "wind.w20", "in [0, 60]"),
+        (lambda c: setattr(c.wind, "w20", "abc"), "wind.w20", "a real number"),
+        (lambda c: setattr(c.kite, "area", True), "kite.area", "a real number"),
+        (lambda c: setattr(c.tether, "segments", 6.5), "tether.segments", "an integer"),
+        (lambda c: setattr(c.wind, "turbulence", 1), "wind.turbulence", "true or false"),
+        (lambda c: setattr(c, "kite", c.wind), "kite", "a KiteConfig"),
+        (lambda c: setattr(c.kite.polar, "cd_values", [0.1] * 10 + ["x"]), "kite.polar.cd_values[10]", "a real number"),
+        (lambda c: setattr(c.kite, "mass", float("nan")), "kite.mass", "in (0, 1000]"),
+        (lambda c: c.replace(launch={"alpha_min_deg": 40.0}), "launch.alpha_max_deg", "in [40, 60]"),
+    ],
+)
+def test_assignment_and_replace_check_type_and_range_at_once(change, field, allowed) -> None:
+    # The range in `allowed` is the engine's (one definition, in Rust), also for a NaN,
+    # which JSON cannot carry to it.
+    cfg = kitevtol.SystemConfig.default()
+    with pytest.raises(kitevtol.ConfigError) as info:
+        change(cfg)
+    assert (info.value.field, info.value.allowed) == (field, allowed)
+
+
+def test_coupled_fields_change_together_with_replace() -> None:
+    cfg = kitevtol.SystemConfig.default()
+    # level_min = 400 m above the current level_max (304.8 m) is refused alone but fine
+    # with a new level_max.
+    with pytest.raises(kitevtol.ConfigError) as info:
+        cfg.wind.level_min = 400.0
+    assert info.value.field == "wind.level_max"
+    new = cfg.replace(wind={"level_min": 400.0, "level_max": 2500.0})
+    assert (new.wind.level_min, new.wind.level_max) == (400.0, 2500.0)
+    # An int where a float is expected is stored as a float (TOML and JSON round trips).
+    cfg.kite.area = 12
+    assert cfg.kite.area == 12.0 and isinstance(cfg.kite.area, float)
 
 
 def test_unknown_attribute_and_replace() -> None:
@@ -113,6 +180,7 @@ def test_polar_matches_scipy_not_a_knot_spline() -> None:
 
 def test_non_finite_config_value_is_named_before_it_reaches_json() -> None:
     # JSON has no NaN: the field is named here with its value, not a JSON parse position.
+    # (An element changed in place is not seen by the assignment check: validate() sees it.)
     cfg = kitevtol.SystemConfig.default()
     cfg.kite.polar.cd_values[3] = float("nan")
     with pytest.raises(kitevtol.ConfigError) as info:

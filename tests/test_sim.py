@@ -43,8 +43,10 @@ def test_parked_kite_settles_at_the_toolkit_elevation() -> None:
 def test_reel_out_tracks_one_metre_per_second() -> None:
     r = kitevtol.simulate("reel-out", duration=15.0, config=steady(10.0), reel_speed=1.0)
     after = r.t >= 5.0
-    # Speed loop exact after the ≤ 1 s ramp: 1 m/s within 1e-3, length +10 m within 1 cm.
-    assert np.abs(r.reel_speed[after] - 1.0).max() < 1e-3
+    # After the ≤ 1 s ramp the winch speed controller holds 1 m/s within 5e-3 m/s (its torque
+    # is held over each 50 ms sample while the tether force changes: r_w² ΔF Δt / J_w, about
+    # 1.7e-4 m/s per 10 N; the Rust test measured 2.9e-3 worst); length +10 m within 1 cm.
+    assert np.abs(r.reel_speed[after] - 1.0).max() < 5e-3
     assert abs((r.tether_length[-1] - r.tether_length[after][0]) - 10.0) < 0.01
 
 
@@ -188,15 +190,17 @@ def test_hover_start_in_wind_hangs_the_tether_free_of_the_ground() -> None:
 def test_warm_up_holds_the_winch_and_the_record_starts_after_it() -> None:
     # Reel-out after a 5 s warm-up in steady 10 m/s: the winch is held during the warm-up and
     # the kite stays in its parked equilibrium (length 100 m to 1e-6 m), then the run is the
-    # run without warm-up (5 s at 1 m/s after the 0.25 s ramp at 4 m/s²: 4.870 m; agreement to
-    # 1e-6 m, far above the 7e-14 m measured). The Rust test checks a turbulent record against
-    # the tail of a longer run bit for bit.
+    # run without warm-up (5 s at 1 m/s after the 0.25 s ramp at 4 m/s²: 4.870 m). With the
+    # discrete winch speed controller the warm-up's held torques leave the integrator other
+    # step histories than the cold start's, so the lengths agree to its tolerance (1.9e-5 m
+    # measured): 1e-3 m. The Rust test checks a turbulent record against the tail of a longer
+    # run bit for bit.
     # At 30 Hz a warm-up of 3.7 s (111 periods) must start the reel-out at the first
     # recorded sample too (the case's clock comes from the sample index, not t − warmup,
     # which rounds to −4e-16 there; a start one period late is 0.033 m short). There the
     # step histories differ from the cold run's, so the lengths agree to the integrator's
     # tolerance only (2.2e-4 m measured): 1e-3 m.
-    for rate, warmup, tol in ((20.0, 5.0, 1e-6), (30.0, 3.7, 1e-3)):
+    for rate, warmup, tol in ((20.0, 5.0, 1e-3), (30.0, 3.7, 1e-3)):
         kw = dict(duration=5.0, w20=10.0, turbulence=False, reel_speed=1.0, control_rate=rate, output_rate=rate)
         r = kitevtol.simulate("reel_out", warmup=warmup, **kw)
         cold = kitevtol.simulate("reel_out", **kw)

@@ -1,48 +1,179 @@
-//! The one mapping from engine errors to Python exceptions (`kitevtol.errors`): one class per
-//! error kind, all rooted at `KitevtolError`.
+//! The exceptions of kitevtol, defined here and re-exported by `kitevtol.errors`: one class
+//! per kind of engine error, all rooted at `KitevtolError`, and the one mapping from
+//! [`kitevtol_core::Error`] to them.
+//!
+//! `KitevtolError`, `NoSolutionError` and `IoError` are plain exception types
+//! ([`pyo3::create_exception!`]). `ConfigError` must also be a `ValueError` and carries
+//! `field`, `value`, `allowed`; `SimulationError` carries `t` and `reason`. An exception
+//! `#[pyclass]` can have one base only (and none under the abi3 of Python < 3.12), so these
+//! two are made once, at import, the way the C API makes an exception with several bases
+//! (`type(name, bases, namespace)`): `ConfigError(KitevtolError, ValueError)`,
+//! `SimulationError(KitevtolError)`, each with an `__init__` written here in Rust that
+//! stores the message as the only argument (so `str(e)` is the message) and the fields as
+//! attributes.
 
 use kitevtol_core::Error;
+use pyo3::create_exception;
+use pyo3::exceptions::{PyException, PyKeyboardInterrupt, PyValueError};
 use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::{PyCFunction, PyDict, PyTuple, PyType};
 
-/// Converts an engine error into the matching exception of `kitevtol.errors`.
+create_exception!(
+    kitevtol,
+    KitevtolError,
+    PyException,
+    "Base class of every error kitevtol raises on purpose."
+);
+create_exception!(
+    kitevtol,
+    NoSolutionError,
+    KitevtolError,
+    "A well-posed problem without a solution (e.g. drone sizing eq. 9 has no fixed point)."
+);
+create_exception!(
+    kitevtol,
+    IoError,
+    KitevtolError,
+    "Reading or writing a file or a format failed."
+);
+
+/// `ConfigError.__init__(self, message, field="", value="", allowed="")`.
+#[pyfunction]
+#[pyo3(signature = (instance, message, field = String::new(), value = String::new(), allowed = String::new()))]
+fn config_error_init(
+    instance: &Bound<'_, PyAny>,
+    message: String,
+    field: String,
+    value: String,
+    allowed: String,
+) -> PyResult<()> {
+    exception_init(instance, message)?;
+    instance.setattr("field", field)?;
+    instance.setattr("value", value)?;
+    instance.setattr("allowed", allowed)
+}
+
+/// `SimulationError.__init__(self, message, t=nan, reason="")`.
+#[pyfunction]
+#[pyo3(signature = (instance, message, t = f64::NAN, reason = String::new()))]
+fn simulation_error_init(
+    instance: &Bound<'_, PyAny>,
+    message: String,
+    t: f64,
+    reason: String,
+) -> PyResult<()> {
+    exception_init(instance, message)?;
+    instance.setattr("t", t)?;
+    instance.setattr("reason", reason)
+}
+
+/// `Exception.__init__(instance, message)`: `args == (message,)`, so `str(e) == message`.
+fn exception_init(instance: &Bound<'_, PyAny>, message: String) -> PyResult<()> {
+    let py = instance.py();
+    py.get_type::<PyException>()
+        .getattr("__init__")?
+        .call1((instance, message))?;
+    Ok(())
+}
+
+static CONFIG_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+static SIMULATION_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+
+/// `type(name, bases, {...})`: a public exception class of module `kitevtol` whose
+/// `__init__` is the Rust function `init` (bound to the instance by `functools.partialmethod`,
+/// as a builtin function is not a descriptor).
+fn exception_type<'py>(
+    py: Python<'py>,
+    name: &str,
+    bases: Bound<'py, PyTuple>,
+    init: Bound<'py, PyCFunction>,
+    doc: &str,
+) -> PyResult<Py<PyType>> {
+    let namespace = PyDict::new(py);
+    namespace.set_item("__module__", "kitevtol")?;
+    namespace.set_item("__doc__", doc)?;
+    let partialmethod = py.import("functools")?.getattr("partialmethod")?;
+    namespace.set_item("__init__", partialmethod.call1((init,))?)?;
+    let made = py.get_type::<PyType>().call1((name, bases, namespace))?;
+    Ok(made.cast_into::<PyType>()?.unbind())
+}
+
+/// `kitevtol.ConfigError(message, field="", value="", allowed="")`.
+pub fn config_error_type(py: Python<'_>) -> PyResult<&Bound<'_, PyType>> {
+    CONFIG_ERROR
+        .get_or_try_init(py, || {
+            let bases = PyTuple::new(
+                py,
+                [py.get_type::<KitevtolError>(), py.get_type::<PyValueError>()],
+            )?;
+            exception_type(
+                py,
+                "ConfigError",
+                bases,
+                wrap_pyfunction!(config_error_init, py)?,
+                "An input outside its allowed range or of the wrong form (a ValueError).\n\n\
+                 Attributes: ``field`` (dotted path, e.g. ``\"kite.area\"``), ``value`` (as \
+                 text) and ``allowed`` (the allowed range or form).",
+            )
+        })
+        .map(|t| t.bind(py))
+}
+
+/// `kitevtol.SimulationError(message, t=nan, reason="")`.
+pub fn simulation_error_type(py: Python<'_>) -> PyResult<&Bound<'_, PyType>> {
+    SIMULATION_ERROR
+        .get_or_try_init(py, || {
+            let bases = PyTuple::new(py, [py.get_type::<KitevtolError>()])?;
+            exception_type(
+                py,
+                "SimulationError",
+                bases,
+                wrap_pyfunction!(simulation_error_init, py)?,
+                "A simulation that diverged or broke an invariant; ``t`` is when [s], \
+                 ``reason`` why.",
+            )
+        })
+        .map(|t| t.bind(py))
+}
+
+/// Adds every exception class to the module.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("KitevtolError", py.get_type::<KitevtolError>())?;
+    m.add("NoSolutionError", py.get_type::<NoSolutionError>())?;
+    m.add("IoError", py.get_type::<IoError>())?;
+    m.add("ConfigError", config_error_type(py)?)?;
+    m.add("SimulationError", simulation_error_type(py)?)?;
+    Ok(())
+}
+
+/// Converts an engine error into the matching exception.
 pub fn to_py(err: Error) -> PyErr {
-    Python::attach(|py| match build(py, &err) {
-        Ok(e) => e,
-        Err(import_failure) => import_failure,
-    })
+    Python::attach(|py| build(py, &err).unwrap_or_else(|failure| failure))
 }
 
 fn build(py: Python<'_>, err: &Error) -> PyResult<PyErr> {
-    let module = py.import("kitevtol.errors")?;
     let message = err.to_string();
     let instance = match err {
         Error::Config {
             field,
             value,
             allowed,
-        } => module.getattr("ConfigError")?.call1((
-            message,
-            field.as_str(),
-            value.as_str(),
-            allowed.as_str(),
-        ))?,
-        Error::NoSolution(_) => module.getattr("NoSolutionError")?.call1((message,))?,
+        } => config_error_type(py)?.call1((message, field, value, allowed))?,
+        Error::NoSolution(_) => return Ok(NoSolutionError::new_err(message)),
         Error::Simulation { t, reason } => {
-            module
-                .getattr("SimulationError")?
-                .call1((message, *t, reason.as_str()))?
+            simulation_error_type(py)?.call1((message, *t, reason))?
         }
-        Error::Io(_) => module.getattr("KitevtolError")?.call1((message,))?,
-        Error::Interrupted { .. } => {
-            return Ok(pyo3::exceptions::PyKeyboardInterrupt::new_err(message));
-        }
+        Error::Io(_) => return Ok(IoError::new_err(message)),
+        Error::Interrupted { .. } => return Ok(PyKeyboardInterrupt::new_err(message)),
     };
     Ok(PyErr::from_value(instance))
 }
 
 /// Runs `work` without the GIL (inputs must already be Rust values) and converts its error.
-/// Without the GIL the work cannot see Ctrl-C; every call is bounded instead (simulations to
-/// 3600 s simulated), and a pending Ctrl-C is raised when it returns.
+/// For calls that end in well under a second; a long run polls for Ctrl-C instead
+/// (`crate::sim`).
 pub fn detached<T: Send>(
     py: Python<'_>,
     work: impl Send + FnOnce() -> kitevtol_core::Result<T>,

@@ -1,5 +1,6 @@
 //! kitevtol._core: the thin PyO3 layer over kitevtol-core. It converts inputs into Rust
-//! values, releases the GIL for the work, and maps errors to `kitevtol.errors`; no physics.
+//! values, releases the GIL for the work, defines the exceptions (`errors`) and maps engine
+//! errors to them; no physics.
 
 mod analysis;
 mod config;
@@ -32,10 +33,11 @@ mod _core {
     use crate::plant::Plant;
 
     #[pymodule_export]
-    use crate::sim::simulate;
+    use crate::sim::{default_sim_options_json, simulate, validate_sim_options_json};
 
     #[pymodule_init]
     fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {
-        m.add("__version__", env!("CARGO_PKG_VERSION"))
+        m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+        crate::errors::register(m)
     }
 }

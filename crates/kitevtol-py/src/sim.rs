@@ -1,18 +1,39 @@
 //! The simulator across the boundary: JSON in (configuration and `SimOptions`), a dict of
 //! numpy arrays and metadata out.
 //!
-//! The run holds no GIL (`detached`). It cannot poll Ctrl-C without the GIL, so runs are
-//! bounded instead: `SimOptions.duration` ≤ 3600 s simulated (seconds of wall time at the
-//! measured real-time factors); a Ctrl-C is raised when the run returns.
+//! The run holds no GIL. Between control samples it re-attaches at most every
+//! [`SIGNAL_CHECK_INTERVAL`] of wall time to let Python run its signal handlers
+//! (`Python::check_signals`): Ctrl-C stops the run within that interval plus one control
+//! sample and raises `KeyboardInterrupt` (or whatever the SIGINT handler raised). The
+//! recorded columns move into numpy arrays without copies (`IntoPyArray` on the owned vectors).
+
+use std::time::{Duration, Instant};
 
 use crate::config::parse;
-use crate::errors::{detached, to_py};
+use crate::errors::to_py;
 use kitevtol_core::Error;
-use kitevtol_core::sim::{SimOptions, simulate as run};
-use numpy::ndarray::Array3;
-use numpy::{IntoPyArray, PyArray1};
+use kitevtol_core::sim::{Record, SimOptions, simulate_observed};
+use numpy::{IntoPyArray, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+
+/// Longest wall time between two looks at Python's pending signals during a run.
+pub const SIGNAL_CHECK_INTERVAL: Duration = Duration::from_millis(20);
+
+/// The default options (`SimOptions::default()`) as JSON text: the defaults of
+/// `kitevtol.SimOptions`.
+#[pyfunction]
+pub fn default_sim_options_json() -> String {
+    serde_json::to_string(&SimOptions::default()).unwrap_or_default()
+}
+
+/// Validates options (JSON text, unknown fields are errors); returns them completed with
+/// the defaults, as JSON text.
+#[pyfunction]
+pub fn validate_sim_options_json(options_json: &str) -> PyResult<String> {
+    let options = SimOptions::from_json_str(options_json).map_err(to_py)?;
+    Ok(serde_json::to_string(&options).unwrap_or_default())
+}
 
 /// Runs one case: `config_json` (a `SystemConfig` as JSON) and `options_json` (the fields of
 /// `SimOptions`, unknown fields are errors). Returns a dict with one 1-D array per recorded
@@ -25,22 +46,81 @@ pub fn simulate<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let config = parse(config_json)?;
     let options = SimOptions::from_json_str(options_json).map_err(to_py)?;
-    let result = detached(py, move || run(&config, &options))?;
-    let rec = &result.record;
+    let mut signal: Option<PyErr> = None;
+    let outcome = py.detach(|| {
+        let mut last_check = Instant::now();
+        let mut observer = |_t: f64| {
+            if last_check.elapsed() < SIGNAL_CHECK_INTERVAL {
+                return true;
+            }
+            last_check = Instant::now();
+            match Python::attach(|py| py.check_signals()) {
+                Ok(()) => true,
+                Err(e) => {
+                    signal = Some(e);
+                    false
+                }
+            }
+        };
+        simulate_observed(&config, &options, &mut observer)
+    });
+    let result = match outcome {
+        Ok(r) => r,
+        // The handler's own exception (KeyboardInterrupt for the default SIGINT handler).
+        Err(Error::Interrupted { .. }) if signal.is_some() => {
+            return Err(signal.take().unwrap_or_else(|| to_py(Error::Interrupted { t: 0.0 })));
+        }
+        Err(e) => return Err(to_py(e)),
+    };
     let out = PyDict::new(py);
-    for (name, column) in rec.columns() {
-        out.set_item(name, PyArray1::from_slice(py, column))?;
-    }
+    let n_t = result.record.len();
     let points = result.point_names.len();
-    let positions =
-        Array3::from_shape_vec((rec.len(), points, 3), rec.positions.clone()).map_err(|e| {
-            to_py(Error::Simulation {
-                t: rec.t.last().copied().unwrap_or(0.0),
-                reason: format!("recorded positions have the wrong shape: {e}"),
-            })
-        })?;
-    out.set_item("positions", positions.into_pyarray(py))?;
-    out.set_item("point_names", result.point_names.clone())?;
+    // Every field is named, so a column added to `Record` fails to compile here until it
+    // is passed on.
+    let Record {
+        t,
+        positions,
+        winch_force,
+        link_force,
+        elevation,
+        azimuth,
+        pitch,
+        roll,
+        heading,
+        heading_reference,
+        wind_speed_at_kite,
+        apparent_wind_speed,
+        alpha,
+        tether_length,
+        reel_speed,
+        winch_torque,
+        thrust,
+        steering,
+    } = result.record;
+    for (name, column) in [
+        ("t", t),
+        ("winch_force", winch_force),
+        ("link_force", link_force),
+        ("elevation", elevation),
+        ("azimuth", azimuth),
+        ("pitch", pitch),
+        ("roll", roll),
+        ("heading", heading),
+        ("heading_reference", heading_reference),
+        ("wind_speed_at_kite", wind_speed_at_kite),
+        ("apparent_wind_speed", apparent_wind_speed),
+        ("alpha", alpha),
+        ("tether_length", tether_length),
+        ("reel_speed", reel_speed),
+        ("winch_torque", winch_torque),
+        ("thrust", thrust),
+        ("steering", steering),
+    ] {
+        out.set_item(name, column.into_pyarray(py))?;
+    }
+    let positions = positions.into_pyarray(py).reshape([n_t, points, 3])?;
+    out.set_item("positions", positions)?;
+    out.set_item("point_names", result.point_names)?;
     let meta = PyDict::new(py);
     meta.set_item("wall_time", result.wall_time)?;
     meta.set_item("setup_time", result.setup_time)?;
@@ -53,7 +133,7 @@ pub fn simulate<'py>(
     meta.set_item("dense_factorizations", s.dense_factorizations)?;
     meta.set_item("accepted_steps", s.accepted)?;
     meta.set_item("rejected_steps", s.rejected)?;
-    meta.set_item("events", result.events.clone())?;
+    meta.set_item("events", result.events)?;
     meta.set_item("tether_length", result.tether_length)?;
     meta.set_item("warmup", result.warmup)?;
     out.set_item("metadata", meta)?;

@@ -5,9 +5,15 @@
 
 pub mod heading;
 pub mod hover;
+pub mod path_follower;
+pub mod path_planner;
+pub mod path_segment;
 pub mod winch_speed;
 
 pub use heading::{HeadingController, HeadingParams};
+pub use path_follower::{FollowerCommand, PathFollower, PathFollowerParams, SpeedProfile};
+pub use path_planner::LaunchPath;
+pub use path_segment::Segment;
 pub use winch_speed::{WinchSpeedController, WinchSpeedInput, WinchSpeedParams};
 
 /// The shape every controller shares: discrete time, own state, zero-order hold.

@@ -2,9 +2,11 @@
 //!
 //! [`whole_run`]: the real plant (six segments, 100 m tether, parked initial state) integrated
 //! in the simulator's pattern — inputs held between control samples (zero-order hold), the
-//! state recorded at every control sample — with a bench-local P-D heading feedback.
+//! state recorded at every control sample — with a bench-local P-D heading feedback and the
+//! winch speed controller of `kitevtol_core::control` commanding the motor torque.
 
 use kitevtol_core::SystemConfig;
+use kitevtol_core::control::{Controller, WinchSpeedController, WinchSpeedInput, WinchSpeedParams};
 use kitevtol_core::integrate::{Events, Integrator, IntegratorOptions, OdeSystem, Stats};
 use kitevtol_core::model::{Plant, PlantOptions, PlantParams, WinchInput, parked_state};
 use kitevtol_core::wind::WindField;
@@ -17,7 +19,7 @@ pub const TETHER_LENGTH: f64 = 100.0;
 pub enum Case {
     /// Parked kite, winch held (speed set-point 0).
     Parked,
-    /// Reel-out at 1 m/s (`WinchInput::DriveSpeed(1.0)`).
+    /// Reel-out at 1 m/s.
     ReelOut,
 }
 
@@ -112,10 +114,12 @@ pub fn whole_run(
     t_end: f64,
 ) -> RunResult {
     let plant = &mut s.plant;
-    plant.inputs.winch = match case {
-        Case::Parked => WinchInput::DriveSpeed(0.0),
-        Case::ReelOut => WinchInput::DriveSpeed(1.0),
+    let reel_speed = match case {
+        Case::Parked => 0.0,
+        Case::ReelOut => 1.0,
     };
+    let mut winch = WinchSpeedController::new(WinchSpeedParams::default(), *plant.winch())
+        .expect("default winch speed parameters");
     plant.inputs.kite.steering = 0.0;
     let dt = 1.0 / control_hz;
     let mut it = Integrator::new(options, plant.dim()).expect("valid options");
@@ -127,8 +131,15 @@ pub fn whole_run(
     let mut psi_last = plant.outputs(0.0, &s.x0).heading;
     for k in 0..n_ctrl {
         let t = k as f64 * dt;
-        let psi = plant.outputs(t, it.x()).heading;
+        let x = it.x();
+        let psi = plant.outputs(t, x).heading;
         plant.inputs.kite.steering = steering(psi, psi_last, dt);
+        let sensed = WinchSpeedInput {
+            set_point: reel_speed,
+            omega: x[plant.layout().omega()],
+            tension: plant.winch_tension(x),
+        };
+        plant.inputs.winch = WinchInput::Torque(winch.update(dt, &sensed));
         psi_last = psi;
         it.inputs_changed();
         let t_next = if k + 1 == n_ctrl {

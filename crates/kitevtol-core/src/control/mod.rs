@@ -3,14 +3,20 @@
 //! and its output is held (zero-order hold) until the next call. The plant never reads a
 //! controller, and a controller never integrates the plant.
 
+pub mod drone_velocity;
 pub mod heading;
 pub mod hover;
+pub mod lqr;
 pub mod path_follower;
 pub mod path_planner;
 pub mod path_segment;
 pub mod winch_speed;
 
+pub use drone_velocity::{
+    DroneLimits, DroneVelocityController, DroneVelocityInput, DroneVelocityOutput, DroneVelocityParams,
+};
 pub use heading::{HeadingController, HeadingParams};
+pub use lqr::lqr;
 pub use path_follower::{FollowerCommand, PathFollower, PathFollowerParams, SpeedProfile};
 pub use path_planner::LaunchPath;
 pub use path_segment::Segment;

@@ -117,6 +117,9 @@ pub struct WinchConfig {
     pub max_speed: f64,
     /// Largest reel acceleration magnitude [m/s²].
     pub max_acceleration: f64,
+    /// Tether length the drum holds [m] (choice: 1000 m, the order of the TU Delft ground
+    /// station's drum); reeling out to it ends a run.
+    pub drum_capacity: f64,
 }
 
 /// The multicopter and the inputs of its sizing (SPEC §3, Tables 1-2).
@@ -292,6 +295,7 @@ impl Default for WinchConfig {
             max_force: 4000.0,
             max_speed: 8.0,
             max_acceleration: 4.0,
+            drum_capacity: 1000.0,
         }
     }
 }
@@ -444,7 +448,8 @@ impl WinchConfig {
         check_range("winch.viscous_friction", self.viscous_friction, 0.0, 1e6)?;
         check_positive("winch.max_force", self.max_force, 1e7)?;
         check_positive("winch.max_speed", self.max_speed, 100.0)?;
-        check_positive("winch.max_acceleration", self.max_acceleration, 1000.0)
+        check_positive("winch.max_acceleration", self.max_acceleration, 1000.0)?;
+        check_positive("winch.drum_capacity", self.drum_capacity, 1e5)
     }
 }
 

@@ -107,7 +107,14 @@ mod tests {
     /// Integrates the drum (eq. 22) over one sample with the torque held, the tension
     /// `tension(t)` varying within it (explicit Euler with 1000 substeps: its error, ~1e-7
     /// of the speed change, is far below the tolerances asserted).
-    fn drum_sample(d: &WinchModel, omega: f64, m: f64, dt: f64, tension: impl Fn(f64) -> f64, t0: f64) -> f64 {
+    fn drum_sample(
+        d: &WinchModel,
+        omega: f64,
+        m: f64,
+        dt: f64,
+        tension: impl Fn(f64) -> f64,
+        t0: f64,
+    ) -> f64 {
         let n = 1000;
         let h = dt / n as f64;
         let mut w = omega;
@@ -129,7 +136,11 @@ mod tests {
         let mut omega = 0.0;
         let mut speeds = vec![];
         for k in 0..40 {
-            let input = WinchSpeedInput { set_point: 1.0, omega, tension };
+            let input = WinchSpeedInput {
+                set_point: 1.0,
+                omega,
+                tension,
+            };
             let m = c.update(dt, &input);
             omega = drum_sample(&d, omega, m, dt, |_| tension, k as f64 * dt);
             speeds.push(omega * d.radius);
@@ -157,7 +168,11 @@ mod tests {
         let mut worst: f64 = 0.0;
         for k in 0..80 {
             let t = k as f64 * dt;
-            let input = WinchSpeedInput { set_point: 1.0, omega, tension: force(t) };
+            let input = WinchSpeedInput {
+                set_point: 1.0,
+                omega,
+                tension: force(t),
+            };
             let m = c.update(dt, &input);
             omega = drum_sample(&d, omega, m, dt, force, t);
             worst = worst.max((omega * d.radius - 1.0).abs());
@@ -173,9 +188,17 @@ mod tests {
     fn respects_the_drive_limits() {
         let d = drum();
         let mut c = WinchSpeedController::new(WinchSpeedParams::default(), d).unwrap();
-        let hold = WinchSpeedInput { set_point: 0.0, omega: 0.0, tension: 5000.0 };
+        let hold = WinchSpeedInput {
+            set_point: 0.0,
+            omega: 0.0,
+            tension: 5000.0,
+        };
         assert_eq!(c.update(0.05, &hold), -d.max_torque);
-        let fast = WinchSpeedInput { set_point: 100.0, omega: d.max_omega, tension: 0.0 };
+        let fast = WinchSpeedInput {
+            set_point: 100.0,
+            omega: d.max_omega,
+            tension: 0.0,
+        };
         // At v_max already: only the friction torque is commanded.
         let m = c.update(0.05, &fast);
         assert!((m - d.friction * d.max_omega).abs() < 1e-9, "{m}");

@@ -141,6 +141,12 @@ pub struct PlantParams {
     pub drone_mass: f64,
     /// Largest total thrust T_max = λ (m_drone + m_k + m_t) g [N].
     pub max_thrust: f64,
+    /// Usable battery energy E_B = P t_L [J] (eq. 9-10: the sized power for the flight time).
+    pub battery_energy: f64,
+    /// Rotor disc area A_p [m²] (eq. 9).
+    pub rotor_area: f64,
+    /// Electrical efficiency η_e of the drone's drive [-] (eq. 9).
+    pub drone_efficiency: f64,
     /// Options (link, ground, drag areas, speed-loop gain, aerodynamics switch).
     pub options: PlantOptions,
 }
@@ -190,8 +196,22 @@ impl PlantParams {
             winch_max_alpha: w.max_acceleration / w.drum_radius,
             drone_mass: sizing.drone_mass,
             max_thrust: sizing.max_thrust,
+            battery_energy: sizing.power * config.drone.flight_time,
+            rotor_area: config.drone.rotor_area,
+            drone_efficiency: config.drone.efficiency,
             options,
         })
+    }
+
+    /// Electrical power [W] the drone draws for the total thrust `thrust` [N] (eq. 9's
+    /// momentum theory, [`super::drone::electrical_power`]).
+    pub fn drone_power(&self, thrust: f64) -> f64 {
+        super::drone::electrical_power(
+            thrust,
+            self.air_density,
+            self.rotor_area,
+            self.drone_efficiency,
+        )
     }
 
     /// Rest length L = max(l_t, l_min)/n of one tether segment for tether length `l_t` [m].

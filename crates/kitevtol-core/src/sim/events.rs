@@ -1,9 +1,10 @@
 //! The events of a run, located to `integrator.event_tol` on the integrator's dense output
 //! (`integrate/events.rs`) instead of being noticed at the next control sample:
 //! - kite touchdown: the lowest of the KCU and the four kite points reaches z = 0 (terminal:
-//!   none of the cases lands the kite, so it is a crash and the run fails with its time);
+//!   the run ends with the outcome `kite_touchdown` at that time);
 //! - minimal tether length: l_t = r_w θ_w falls to `min_tether_length` (terminal: the end of a
-//!   reel-in, the run stops there and succeeds);
+//!   reel-in);
+//! - drum full: l_t rises to the drum's capacity `winch.drum_capacity` (terminal);
 //! - link taut and link slack: the kite-drone distance crosses the link's rest length l_s
 //!   upwards or downwards (logged, eq. 16-19).
 
@@ -14,14 +15,17 @@ use crate::model::state::StateLayout;
 pub const KITE_TOUCHDOWN: usize = 0;
 /// Index of the minimal-tether-length event in [`run_events`].
 pub const MIN_TETHER_LENGTH: usize = 1;
+/// Index of the drum-full event in [`run_events`].
+pub const DRUM_FULL: usize = 2;
 
 /// The events of a run of the plant with layout `lay`, drum radius r_w [m], link rest length
-/// l_s [m] and minimal tether length [m].
+/// l_s [m], minimal tether length [m] and drum capacity [m].
 pub fn run_events(
     lay: StateLayout,
     drum_radius: f64,
     link_length: f64,
     min_tether_length: f64,
+    drum_capacity: f64,
 ) -> Events {
     let lowest_kite_point = move |_t: f64, x: &[f64]| {
         (lay.kcu()..lay.drone())
@@ -48,6 +52,9 @@ pub fn run_events(
             true,
             move |_t, x| drum_radius * x[lay.theta()] - min_tether_length,
         ),
+        Event::new("drum full", Direction::Rising, true, move |_t, x| {
+            drum_radius * x[lay.theta()] - drum_capacity
+        }),
         Event::new("link taut", Direction::Rising, false, link_elongation),
         Event::new("link slack", Direction::Falling, false, link_elongation),
     ])

@@ -11,11 +11,13 @@
 
 pub mod cases;
 pub mod events;
+pub mod outcome;
 pub mod record;
 pub mod run;
 pub mod sense;
 
 pub use cases::Case;
+pub use outcome::{Outcome, StopReason};
 pub use record::Record;
 pub use run::{SimResult, simulate, simulate_observed};
 

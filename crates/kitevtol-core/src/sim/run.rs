@@ -3,7 +3,8 @@
 use std::time::Instant;
 
 use super::cases::CaseControl;
-use super::events::{KITE_TOUCHDOWN, MIN_TETHER_LENGTH, run_events};
+use super::events::{DRUM_FULL, KITE_TOUCHDOWN, MIN_TETHER_LENGTH, run_events};
+use super::outcome::{Outcome, StopReason};
 use super::record::Record;
 use super::sense::sense;
 use super::{Case, HOVER_ELEVATION, SimOptions};
@@ -11,6 +12,7 @@ use crate::config::SystemConfig;
 use crate::control::hover::DroneHold;
 use crate::error::{Error, Result};
 use crate::integrate::{Integrator, Stats, Stop};
+use crate::model::drone::limited_thrust;
 use crate::model::equilibrium::mast_state;
 use crate::model::state::{read3, write3};
 use crate::model::{Plant, PlantOptions, PlantParams, hanging_state, parked_state};
@@ -45,6 +47,10 @@ pub struct SimResult {
     pub warmup: f64,
     /// The events that happened, by name, with their times [s] (`sim::events`).
     pub events: Vec<(String, f64)>,
+    /// Why and when the run ended.
+    pub outcome: Outcome,
+    /// Electrical energy the drone drew [J] (eq. 9's momentum theory on the applied thrust).
+    pub drone_energy: f64,
 }
 
 /// Runs `options.case` on the system `config` (both validated here).
@@ -62,6 +68,14 @@ pub fn simulate_observed(
 ) -> Result<SimResult> {
     config.validate()?;
     options.validate()?;
+    let capacity = config.winch.drum_capacity;
+    if options.tether_length()? >= capacity {
+        return Err(Error::config(
+            "tether_length",
+            options.tether_length()?,
+            format!("< winch.drum_capacity = {capacity} m"),
+        ));
+    }
     let start = Instant::now();
     let segments = options.segments.unwrap_or(config.tether.segments);
     let span = options.warmup + options.duration + WIND_MARGIN;
@@ -91,6 +105,7 @@ pub fn simulate_observed(
         plant.params.drum_radius,
         plant.params.options.link.length,
         options.min_tether_length,
+        capacity,
     );
     integrator.reset(0.0, &x0, &mut events)?;
     let setup_time = start.elapsed().as_secs_f64();
@@ -106,6 +121,13 @@ pub fn simulate_observed(
     let mut record = Record::with_capacity((n - n_w) / decimation + 1, lay.points());
     let drum = *plant.winch();
     let mut control = CaseControl::new(options, drum, &sense(&plant, 0.0, &x0), hover)?;
+    let max_thrust = plant.params.max_thrust;
+    let mut drone_energy = 0.0;
+    let mut outcome = Outcome {
+        reason: StopReason::Completed,
+        t: options.duration,
+        message: format!("ran the full {} s", options.duration),
+    };
     let kite_wind =
         |t: f64, y: &crate::model::PlantOutputs| wind.velocity(&y.kite_position, t).norm();
     for k in 0..n {
@@ -143,24 +165,33 @@ pub fn simulate_observed(
                 other => other,
             })?;
         let (t_now, x) = (integrator.t(), integrator.x());
-        if let Stop::Event(hit) = stop
-            && hit.index == KITE_TOUCHDOWN
-        {
-            return Err(Error::Simulation {
-                t: hit.t - warmup,
-                reason: "the kite touched the ground (event located on the dense output)".into(),
-            });
+        check_state(t_now - warmup, x)?;
+        drone_energy += dt
+            * plant
+                .params
+                .drone_power(limited_thrust(&inputs.thrust, max_thrust).norm());
+        let ended = match stop {
+            Stop::Event(hit) => stop_reason(hit.index).map(|r| (r, hit.t)),
+            _ => None,
         }
-        check_state(t_now - warmup, x, &plant)?;
-        // The only other terminal event: the minimal tether length ends the run.
-        let finished = matches!(stop, Stop::Event(hit) if hit.index == MIN_TETHER_LENGTH);
-        if k >= n_w && (finished || (k + 1 - n_w).is_multiple_of(decimation)) {
+        .or_else(|| kite_below_ground(x, &plant).map(|_| (StopReason::KiteTouchdown, t_now)))
+        .or_else(|| {
+            (drone_energy >= plant.params.battery_energy)
+                .then_some((StopReason::BatteryEmpty, t_now))
+        });
+        if k >= n_w && (ended.is_some() || (k + 1 - n_w).is_multiple_of(decimation)) {
             let y = plant.outputs(t_now, x);
             let w = kite_wind(t_now, &y);
             let r = control.heading_reference();
             record.push(t_now - warmup, &x[..npos], &y, w, steering, r);
         }
-        if finished {
+        if let Some((reason, t_end)) = ended {
+            let y = plant.outputs(t_now, x);
+            outcome = Outcome {
+                reason,
+                t: t_end - warmup,
+                message: describe(reason, &y, drone_energy, &plant),
+            };
             break;
         }
         if !observer(t_now) {
@@ -183,32 +214,66 @@ pub fn simulate_observed(
             .iter()
             .map(|hit| (events.list()[hit.index].name.clone(), hit.t - warmup))
             .collect(),
+        outcome,
+        drone_energy,
     })
 }
 
-/// Divergence checks after each sample: a finite state, and the kite (its four points and
-/// the KCU) above the ground — none of the cases lands.
-fn check_state<W: Wind>(t: f64, x: &[f64], plant: &Plant<W>) -> Result<()> {
-    if let Some(i) = x.iter().position(|v| !v.is_finite()) {
-        return Err(Error::Simulation {
+/// The outcome of a terminal event of [`run_events`] (the link events are not terminal).
+fn stop_reason(event: usize) -> Option<StopReason> {
+    match event {
+        KITE_TOUCHDOWN => Some(StopReason::KiteTouchdown),
+        MIN_TETHER_LENGTH => Some(StopReason::MinTetherLength),
+        DRUM_FULL => Some(StopReason::DrumFull),
+        _ => None,
+    }
+}
+
+/// The outcome's message: what ended the run, with the state that tells why.
+fn describe<W: Wind>(
+    reason: StopReason,
+    y: &crate::model::PlantOutputs,
+    energy: f64,
+    plant: &Plant<W>,
+) -> String {
+    match reason {
+        StopReason::Completed => "ran the full duration".into(),
+        StopReason::KiteTouchdown => format!(
+            "the kite touched the ground (elevation {:.1}°, heading {:.1}°)",
+            y.elevation.to_degrees(),
+            y.heading.to_degrees()
+        ),
+        StopReason::MinTetherLength => format!(
+            "reeled in to the minimal tether length {:.2} m",
+            y.tether_length
+        ),
+        StopReason::DrumFull => {
+            format!("reeled out to the drum's capacity {:.1} m", y.tether_length)
+        }
+        StopReason::BatteryEmpty => format!(
+            "the drone's battery is empty ({:.0} kJ used of {:.0} kJ)",
+            energy / 1e3,
+            plant.params.battery_energy / 1e3
+        ),
+    }
+}
+
+/// Divergence check after each sample: a finite state.
+fn check_state(t: f64, x: &[f64]) -> Result<()> {
+    match x.iter().position(|v| !v.is_finite()) {
+        Some(i) => Err(Error::Simulation {
             t,
             reason: format!("state component {i} is not finite"),
-        });
+        }),
+        None => Ok(()),
     }
+}
+
+/// The first kite point (the four kite points and the KCU) at or below the ground, if any:
+/// a touchdown the event locator did not see within a sample (a graze).
+fn kite_below_ground<W: Wind>(x: &[f64], plant: &Plant<W>) -> Option<usize> {
     let lay = plant.layout();
-    for i in lay.kcu()..lay.drone() {
-        let z = x[lay.pos(i) + 2];
-        if z <= 0.0 {
-            return Err(Error::Simulation {
-                t,
-                reason: format!(
-                    "the kite hit the ground ({} at z = {z:.3} m)",
-                    lay.point_name(i)
-                ),
-            });
-        }
-    }
-    Ok(())
+    (lay.kcu()..lay.drone()).find(|&i| x[lay.pos(i) + 2] <= 0.0)
 }
 
 /// The hover case's start: the KCU placed at `hover_height` and elevation 60° with the

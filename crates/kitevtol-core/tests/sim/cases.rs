@@ -3,7 +3,7 @@
 use kitevtol_core::analysis::equilibrium::parking_equilibria;
 use kitevtol_core::analysis::point_kite::PointKite;
 use kitevtol_core::config::WindProfile;
-use kitevtol_core::sim::{Case, SimOptions, simulate};
+use kitevtol_core::sim::{Case, SimOptions, StopReason, simulate};
 use kitevtol_core::{Error, SystemConfig};
 
 /// Constant uniform wind of `v_w` [m/s] (no shear, no turbulence).
@@ -274,24 +274,30 @@ fn steering_turns_the_kite_and_c1_is_consistent() {
 }
 
 #[test]
-fn full_steering_crashes_into_a_simulation_error() {
+fn full_steering_ends_with_a_touchdown_outcome() {
     // u_s = 1 open loop turns the kite through the wind window into the ground (uniform
     // 8 m/s; measured: the left tip touches z = 0 at t = 31.6 s). The run must stop there
-    // with the time and the reason, not return NaN or a kite below ground.
+    // with the time and the reason as its outcome, not return NaN or a kite below ground.
     let options = SimOptions {
         case: Case::Steering,
         duration: 60.0,
         steering: 1.0,
         ..SimOptions::default()
     };
-    match simulate(&steady(8.0), &options) {
-        Err(Error::Simulation { t, reason }) => {
-            assert!(t > 2.0 && t < 60.0, "{t}");
-            // The touchdown event located on the dense output, not the per-sample fallback.
-            assert!(reason.contains("dense output"), "{reason}");
-        }
-        other => panic!("expected a simulation error, got {other:?}"),
-    }
+    let r = simulate(&steady(8.0), &options).unwrap();
+    assert_eq!(r.outcome.reason, StopReason::KiteTouchdown);
+    let t = r.outcome.t;
+    assert!(t > 2.0 && t < 60.0, "{t}");
+    // Located on the dense output (the event log has it at the same time), and the record
+    // ends there with the lowest kite point on the ground within the event tolerance.
+    assert_eq!(r.events.last().map(|e| e.1), Some(t));
+    assert_eq!(*r.record.t.last().unwrap(), t);
+    let lay = kitevtol_core::model::StateLayout::new(r.segments);
+    let last = &r.record.positions[r.record.positions.len() - 3 * lay.points()..];
+    let lowest = (lay.kcu()..lay.drone())
+        .map(|i| last[3 * i + 2])
+        .fold(f64::INFINITY, f64::min);
+    assert!(lowest.abs() < 1e-3, "{lowest}");
 }
 
 #[test]
@@ -426,8 +432,8 @@ fn a_hover_the_drone_cannot_hold_is_a_config_error() {
 #[test]
 fn reel_in_stops_at_the_minimal_tether_length() {
     // Reel-in at 1 m/s from 100 m to 90 m in steady 10 m/s wind: the winch ramps at its
-    // 4 m/s² limit (0.25 s, losing 0.125 s against an instant start) and its speed loop
-    // (20 1/s) follows, so the 10 m are reeled in after ≈ 10.125 s (+ a few 0.05 s of loop
+    // 4 m/s² limit (0.25 s, losing 0.125 s against an instant start) and its speed
+    // controller (10 1/s) follows, so the 10 m are reeled in after ≈ 10.125 s (+ a few 0.05 s of loop
     // lag). The minimal-length event is located on the dense output to event_tol = 1e-12 s,
     // so the last sample holds 90 m to the integrator's accuracy, not to a control period.
     let options = SimOptions {
@@ -445,4 +451,65 @@ fn reel_in_stops_at_the_minimal_tether_length() {
     assert_eq!(r.events.len(), 1, "{:?}", r.events);
     assert_eq!(r.events[0].0, "minimal tether length");
     assert_eq!(r.events[0].1, t_end);
+    assert_eq!(r.outcome.reason, StopReason::MinTetherLength);
+    assert_eq!(r.outcome.t, t_end);
+}
+
+#[test]
+fn reel_out_stops_when_the_drum_is_full() {
+    // A 110 m drum and 2 m/s from 100 m: the ramp (0.5 s at 4 m/s², 0.25 s lost) and the
+    // controller lag put the end near 5.25 s; the event holds 110 m to the integrator's
+    // accuracy.
+    let mut cfg = steady(10.0);
+    cfg.winch.drum_capacity = 110.0;
+    let options = SimOptions {
+        case: Case::ReelOut,
+        duration: 30.0,
+        reel_speed: 2.0,
+        ..SimOptions::default()
+    };
+    let r = simulate(&cfg, &options).unwrap();
+    assert_eq!(r.outcome.reason, StopReason::DrumFull);
+    let l_end = *r.record.tether_length.last().unwrap();
+    assert!((l_end - 110.0).abs() < 1e-9, "l = {l_end}");
+    assert!((r.outcome.t - 5.25).abs() < 0.2, "t = {}", r.outcome.t);
+    // A start beyond the drum is bad input, named.
+    let long = SimOptions {
+        tether_length: Some(120.0),
+        ..options
+    };
+    match simulate(&cfg, &long) {
+        Err(Error::Config { field, .. }) => assert_eq!(field, "tether_length"),
+        other => panic!("expected a config error, got {other:?}"),
+    }
+}
+
+#[test]
+fn hovering_drone_stops_when_its_battery_is_empty() {
+    // Calm air, the drone holding the hanging kite: it draws P(T) = sqrt(T³/(2 ρ A_p))/η_e
+    // (eq. 9's momentum theory) for a thrust near its weight plus the kite's, so the battery
+    // sized for t_L = 180 s at T_max = λ × that weight lasts t_L (T_max/T)^1.5, 237 s for
+    // λ = 1.2 if the drone carried the whole kite and tether; the winch carries part of the
+    // hanging tether, so T is lower and it lasts longer (measured 257.7 s). The run must
+    // end there, not fly on.
+    let cfg = steady(0.0);
+    let options = SimOptions {
+        case: Case::Hover,
+        duration: 600.0,
+        tether_length: Some(100.0),
+        hover_height: 30.0,
+        output_rate: 1.0,
+        ..SimOptions::default()
+    };
+    let r = simulate(&cfg, &options).unwrap();
+    assert_eq!(r.outcome.reason, StopReason::BatteryEmpty);
+    let p = kitevtol_core::model::PlantParams::new(&cfg, 6, Default::default()).unwrap();
+    // The energy drawn is the battery's to one control sample's worth.
+    assert!(r.drone_energy >= p.battery_energy);
+    assert!(r.drone_energy - p.battery_energy < 0.05 * p.drone_power(p.max_thrust));
+    // Independent of the run's bookkeeping: E_B / P(mean recorded thrust).
+    let thrust = mean(&r.record.thrust);
+    let t_pred = p.battery_energy / p.drone_power(thrust);
+    assert!((r.outcome.t - t_pred).abs() < 2.0, "{} vs {t_pred}", r.outcome.t);
+    assert!(r.outcome.t > 237.0 && r.outcome.t < 300.0, "{}", r.outcome.t);
 }

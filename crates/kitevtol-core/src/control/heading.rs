@@ -15,6 +15,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::Controller;
 use crate::error::{Result, check_positive, check_range};
 
 /// Parameters of the heading controller (defaults in `Default`).
@@ -128,6 +129,29 @@ impl HeadingController {
     }
 }
 
+/// What the heading controller reads at a sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeadingInput {
+    /// Commanded tangential heading Ψ_t,c [rad] (0 during launch and landing).
+    pub command: f64,
+    /// Measured tangential heading Ψ_t [rad].
+    pub heading: f64,
+    /// Measured pitch Θ_t relative to the tangential plane [rad].
+    pub pitch: f64,
+    /// Apparent wind speed v_a at the kite [m/s].
+    pub apparent_speed: f64,
+}
+
+impl Controller for HeadingController {
+    type Input = HeadingInput;
+    /// Steering input u_s ∈ [−1, 1].
+    type Output = f64;
+
+    fn update(&mut self, dt: f64, i: &HeadingInput) -> f64 {
+        HeadingController::update(self, dt, i.command, i.heading, i.pitch, i.apparent_speed)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -188,5 +212,61 @@ mod tests {
             )
             .is_err()
         );
+    }
+
+    /// c1 off by a factor of 2 either way (the controller inverting c1_true/2 or 2 c1_true on
+    /// the turn-rate model Ψ̇_t cos Θ_t = c1_true v_a u_s): the loop gain becomes g = 2 or 1/2
+    /// and the error obeys ë + g k_p ė + g k_i e = 0 (in x = ∫e), stable for every g > 0.
+    /// With k_p = 1.5, k_i = 0.3 1/s² the slowest rates are 0.215 1/s (g = 2, real roots
+    /// −0.215 and −2.785) and 0.375 1/s (g = 1/2, −0.375 ± 0.097i). The sampled loop (50 Hz)
+    /// follows the closed-form solution to within 5e-3 rad, and the error stays under the
+    /// envelope ψ0 M e^(−0.95 σ t), σ the slowest rate, M = 1.2 for the real roots and 4.1 for
+    /// the complex pair (its amplitude √(1 + (Re/Im)²) = 4.0: the error swings through zero).
+    #[test]
+    fn tolerates_c1_off_by_a_factor_of_two() {
+        let c1_true = 0.15;
+        let (dt, v_a, pitch, psi0) = (0.02, 10.0, -0.1, 0.3);
+        for (factor, sigma, m) in [(0.5, 0.215, 1.2), (2.0, 0.375, 4.1)] {
+            let params = HeadingParams {
+                c1: c1_true * factor,
+                ..HeadingParams::default()
+            };
+            let g = 1.0 / factor;
+            let (a1, a0) = (g * params.kp, g * params.ki);
+            // x = ∫ψ dt: ẍ + a1 ẋ + a0 x = 0, x(0) = 0, ẋ(0) = ψ0; ψ = ẋ.
+            let disc = a1 * a1 - 4.0 * a0;
+            let exact = |t: f64| -> f64 {
+                if disc > 0.0 {
+                    let (r1, r2) = ((-a1 + disc.sqrt()) / 2.0, (-a1 - disc.sqrt()) / 2.0);
+                    psi0 * (r1 * (r1 * t).exp() - r2 * (r2 * t).exp()) / (r1 - r2)
+                } else {
+                    let (re, im) = (-a1 / 2.0, (-disc).sqrt() / 2.0);
+                    psi0 * (re * t).exp() * ((im * t).cos() + re / im * (im * t).sin())
+                }
+            };
+            let mut c = HeadingController::new(params, 0.0).unwrap();
+            let mut psi = psi0;
+            for k in 0..2000 {
+                let t = k as f64 * dt;
+                assert!(
+                    (psi - exact(t)).abs() < 5e-3,
+                    "factor {factor}, t {t}: {psi} vs {}",
+                    exact(t)
+                );
+                assert!(
+                    psi.abs() <= psi0 * m * (-0.95 * sigma * t).exp(),
+                    "factor {factor}, t {t}: {psi}"
+                );
+                let input = HeadingInput {
+                    command: 0.0,
+                    heading: psi,
+                    pitch,
+                    apparent_speed: v_a,
+                };
+                let u = Controller::update(&mut c, dt, &input);
+                assert!(u.abs() < 1.0, "linear: no saturation");
+                psi += dt * c1_true * v_a * u / pitch.cos();
+            }
+        }
     }
 }

@@ -15,7 +15,7 @@ pub mod winch_speed;
 pub use drone_velocity::{
     DroneLimits, DroneVelocityController, DroneVelocityInput, DroneVelocityOutput, DroneVelocityParams,
 };
-pub use heading::{HeadingController, HeadingParams};
+pub use heading::{HeadingController, HeadingInput, HeadingParams};
 pub use lqr::lqr;
 pub use path_follower::{FollowerCommand, PathFollower, PathFollowerParams, SpeedProfile};
 pub use path_planner::LaunchPath;

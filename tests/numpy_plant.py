@@ -8,9 +8,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 import kitevtol
+from helpers import polar_splines
 
 
 class NumpyPlant:
@@ -40,10 +40,7 @@ class NumpyPlant:
         self.area, self.r_side = k.area, k.side_fraction
         self.a0, self.a0_tip = math.radians(k.alpha_zero_deg), math.radians(k.alpha_zero_tip_deg)
         self.k_s = math.radians(k.max_steering_deg)
-        p = k.polar
-        self.cl = CubicSpline(np.radians(p.alpha_cl_deg), p.cl_values, bc_type="not-a-knot")
-        self.cd = CubicSpline(np.radians(p.alpha_cd_deg), p.cd_values, bc_type="not-a-knot")
-        self.drag_factor = p.drag_factor
+        self.cl, self.cd, self.drag_factor = polar_splines(cfg)
         # Winch at the drum (eq. 22): J = I n², ν = c_vf r², limits.
         self.r = w.drum_radius
         self.J = w.motor_inertia * w.gear_ratio**2

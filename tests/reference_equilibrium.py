@@ -14,10 +14,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 from scipy.optimize import brentq
 
 import kitevtol
+from helpers import polar_splines
 
 
 class Reference:
@@ -25,10 +25,7 @@ class Reference:
 
     def __init__(self, config: kitevtol.SystemConfig | None = None, n_beta: int = 721) -> None:
         cfg = config or kitevtol.SystemConfig.default()
-        p = cfg.kite.polar
-        self.cl = CubicSpline(np.radians(p.alpha_cl_deg), p.cl_values, bc_type="not-a-knot")
-        self.cd = CubicSpline(np.radians(p.alpha_cd_deg), p.cd_values, bc_type="not-a-knot")
-        self.drag_factor = p.drag_factor
+        self.cl, self.cd, self.drag_factor = polar_splines(cfg)
         self.mass = cfg.kite.mass + cfg.kite.kcu_mass
         self.area = cfg.kite.area
         self.rho = cfg.environment.air_density

@@ -5,14 +5,11 @@ from __future__ import annotations
 
 import math
 
-import matplotlib
-
-matplotlib.use("Agg")
-
 import numpy as np
 import pytest
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
+from helpers import must_reach, reached
 from reference_equilibrium import Reference
 
 import kitevtol
@@ -179,6 +176,7 @@ def test_size_drone_as_printed() -> None:
 _any_float = st.floats(allow_nan=True, allow_infinity=True, width=64)
 
 
+@must_reach("error", "roots")
 @settings(max_examples=300, deadline=None)
 @given(v_w=_any_float, v_ro=_any_float, pitch=_any_float)
 def test_no_input_panics_or_returns_nan(v_w: float, v_ro: float, pitch: float) -> None:
@@ -186,11 +184,14 @@ def test_no_input_panics_or_returns_nan(v_w: float, v_ro: float, pitch: float) -
         beta = analysis.equilibrium_elevations(v_w, v_ro, pitch)
     except ConfigError as e:
         assert e.field in {"v_w", "v_ro", "pitch"}
+        reached("error")
         return
+    reached("roots")
     assert np.all(np.isfinite(beta)) and np.all(np.diff(beta) > 0)
     assert np.all((beta >= 0.0) & (beta <= math.pi))
 
 
+@must_reach("root")
 @settings(max_examples=200, deadline=None)
 @given(
     v_w=st.floats(0.1, 60.0),
@@ -203,6 +204,7 @@ def test_no_input_panics_or_returns_nan(v_w: float, v_ro: float, pitch: float) -
 def test_every_returned_root_satisfies_the_reference_balance(v_w: float, v_ro: float, pitch: float) -> None:
     ref = Reference()
     for beta in analysis.equilibrium_elevations(v_w, v_ro, pitch):
+        reached("root")
         r, alpha, t, vax = ref.balance(beta, v_w, v_ro, pitch)
         # Normalised residual R / F_ref (F_ref = ½ρS(v_w+|v_ro|)² + mg), brief: 1e-9.
         assert abs(r) < 1e-9
@@ -210,13 +212,18 @@ def test_every_returned_root_satisfies_the_reference_balance(v_w: float, v_ro: f
         assert ref.alpha_min - 1e-12 <= alpha <= ref.alpha_max + 1e-12
 
 
+@must_reach("minimum")
 @settings(max_examples=60, deadline=None)
 @given(pitch=_any_float, v_ro=_any_float)
 def test_min_wind_speed_never_returns_garbage(pitch: float, v_ro: float) -> None:
     try:
         v, beta = analysis.min_wind_speed(pitch, v_ro)
-    except (ConfigError, NoSolutionError):
+    except ConfigError as e:
+        assert e.field in {"pitch", "v_ro"}
         return
+    except NoSolutionError:
+        return
+    reached("minimum")
     assert 0.0 < v <= 60.0 and 0.0 <= beta <= math.pi
 
 
@@ -254,3 +261,17 @@ def test_figures_have_contours_hatches_and_the_cross() -> None:
     fig = plot.figure6(n=41)
     assert "\\\\" in _hatches(fig.axes[0])
     plt.close(fig)
+
+
+def test_a_property_test_whose_draws_all_miss_the_check_fails() -> None:
+    # The guard itself: every draw turned away (as an accepted error would) must fail.
+    @must_reach("checked")
+    @settings(max_examples=5, deadline=None)
+    @given(x=st.floats(0.0, 1.0))
+    def never(x: float) -> None:
+        if x <= 1.0:
+            return
+        reached("checked")
+
+    with pytest.raises(AssertionError, match="no draw reached"):
+        never()

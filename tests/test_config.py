@@ -12,6 +12,7 @@ import pytest
 import kitevtol
 from kitevtol import _core
 from kitevtol.config import _Section
+from helpers import polar_splines
 
 
 def _field_tree(section: type) -> dict:
@@ -171,11 +172,11 @@ def test_polar_spline_check_values() -> None:
 
 
 def test_polar_matches_scipy_not_a_knot_spline() -> None:
-    interpolate = pytest.importorskip("scipy.interpolate")
     polar = kitevtol.SystemConfig.default().kite.polar
     alpha = np.radians(np.linspace(-179.0, 179.0, 301))
-    ref = interpolate.CubicSpline(np.radians(polar.alpha_cl_deg), polar.cl_values, bc_type="not-a-knot")
-    np.testing.assert_allclose(polar.cl(alpha), ref(alpha), atol=1e-12)
+    cl, cd, drag_factor = polar_splines()
+    np.testing.assert_allclose(polar.cl(alpha), cl(alpha), atol=1e-12)
+    np.testing.assert_allclose(polar.cd(alpha), drag_factor * cd(alpha), atol=1e-12)
 
 
 def test_non_finite_config_value_is_named_before_it_reaches_json() -> None:

@@ -53,6 +53,7 @@ def test_report_rows_are_finite_and_close_where_the_paper_is_reproduced() -> Non
     assert abs(rows["lowest W20 for h_r = 170 m"].ours - 4.76) < 0.01
 
 
+@pytest.mark.slow
 def test_analyze_command_json(tmp_path) -> None:
     out = subprocess.run(
         [sys.executable, "-c", "from kitevtol.cli import main; main()", "analyze", "--json", "--out", str(tmp_path)],

@@ -3,23 +3,25 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
+import signal
+import subprocess
+import sys
+import time
 
 import numpy as np
 import pytest
 from click.testing import CliRunner
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 import kitevtol
 from kitevtol import analysis
 from kitevtol.cli import cli
 from kitevtol.sim import identify_c1
-
-
-def steady(v_w: float) -> kitevtol.SystemConfig:
-    return kitevtol.SystemConfig.default().replace(wind={"w20": v_w, "profile": "uniform", "turbulence": False})
+from helpers import must_reach, reached, steady
 
 
 def test_parked_kite_settles_at_the_toolkit_elevation() -> None:
@@ -116,9 +118,6 @@ def test_cli_json_keys_present_and_finite() -> None:
 
 
 def test_simulation_figure_draws_the_recorded_path() -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
     from kitevtol import plot
 
     r = kitevtol.simulate("reel_out", duration=2.0, config=steady(10.0))
@@ -128,6 +127,7 @@ def test_simulation_figure_draws_the_recorded_path() -> None:
     np.testing.assert_array_equal(path.get_ydata(), r.point("top")[:, 2])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("factor", [0.5, 4.0])
 def test_heading_control_tolerates_a_wrong_c1(factor: float) -> None:
     # Paper, after eq. 60: c1 is a multiplicative uncertainty. Parked in the default turbulence for 30 s
@@ -137,23 +137,31 @@ def test_heading_control_tolerates_a_wrong_c1(factor: float) -> None:
     assert np.abs(r.heading).max() < math.radians(5.0)
 
 
+@pytest.mark.slow
+@must_reach("run")
 @settings(max_examples=15, deadline=None)
 @given(
+    # Half of each draw from the range that flies, half from a wider, partly hostile one.
     case=st.sampled_from(["parked", "reel_out", "steering"]),
-    w20=st.floats(-5.0, 30.0),
-    tether_length=st.floats(-10.0, 400.0),
-    reel_speed=st.floats(-12.0, 12.0),
-    steering=st.floats(-1.5, 1.5),
+    w20=st.one_of(st.floats(6.0, 20.0), st.floats(-5.0, 30.0)),
+    tether_length=st.one_of(st.floats(50.0, 300.0), st.floats(-10.0, 400.0)),
+    reel_speed=st.one_of(st.floats(-3.0, 3.0), st.floats(-12.0, 12.0)),
+    steering=st.one_of(st.floats(-0.3, 0.3), st.floats(-1.5, 1.5)),
     seed=st.integers(0, 2**32),
 )
+@example(case="steering", w20=9.0, tether_length=120.0, reel_speed=0.0, steering=0.2, seed=3)
 def test_any_input_gives_an_error_or_finite_arrays(case: str, w20: float, tether_length: float, reel_speed: float, steering: float, seed: int) -> None:
     # Never a panic or NaN output: a named error, or every recorded array finite.
     try:
         r = kitevtol.simulate(
             case, duration=1.0, w20=w20, seed=seed, tether_length=tether_length, reel_speed=reel_speed, steering=steering, steering_delay=0.5
         )
-    except (kitevtol.ConfigError, kitevtol.NoSolutionError, kitevtol.SimulationError):
+    except kitevtol.ConfigError as e:
+        assert e.field in {"wind.w20", "tether_length", "reel_speed", "steering", "min_tether_length", "steering_delay"}, e.field
         return
+    except (kitevtol.NoSolutionError, kitevtol.SimulationError) as e:
+        return
+    reached("run")
     for name in ("positions", "elevation", "pitch", "heading", "winch_force", "tether_length", "wind_speed_at_kite"):
         assert np.isfinite(getattr(r, name)).all(), name
 
@@ -237,3 +245,130 @@ def test_short_runs_of_other_cases_ignore_the_steering_delay() -> None:
     with pytest.raises(kitevtol.ConfigError) as info:
         kitevtol.simulate("parked", duration="long")  # type: ignore[arg-type]
     assert info.value.field == "duration"
+
+
+def test_sim_options_mirror_the_engine_options() -> None:
+    # The dataclass lists exactly the engine's fields, with its defaults (nested parameter
+    # sets as None: the engine's own defaults).
+    engine = json.loads(kitevtol._core.default_sim_options_json())
+    fields = {f.name: getattr(kitevtol.SimOptions(), f.name) for f in dataclasses.fields(kitevtol.SimOptions)}
+    assert set(fields) == set(engine)
+    for name, value in fields.items():
+        assert value == (None if isinstance(engine[name], dict) else engine[name]), name
+    # Bad options are refused when made, naming the field.
+    with pytest.raises(kitevtol.ConfigError) as info:
+        kitevtol.SimOptions(warmup=0.01)
+    assert info.value.field == "warmup"
+    with pytest.raises(kitevtol.ConfigError) as info:
+        kitevtol.SimOptions(case="reel-out").replace(nonsense=1)
+    assert info.value.field == "nonsense"
+    # One options object, overridden by keywords: the same run as the keywords alone.
+    opts = kitevtol.SimOptions(case="reel-out", duration=2.0, reel_speed=0.5)
+    assert opts.case == "reel_out"
+    a = kitevtol.simulate(config=steady(10.0), options=opts)
+    b = kitevtol.simulate("reel_out", steady(10.0), duration=2.0, reel_speed=0.5)
+    np.testing.assert_array_equal(a.tether_length, b.tether_length)
+    assert a.metadata["options"]["reel_speed"] == 0.5
+
+
+def test_result_to_pandas_and_save_load_round_trip(tmp_path) -> None:
+    r = kitevtol.simulate("reel_out", duration=2.0, config=steady(10.0))
+    df = r.to_pandas()
+    assert df.index.name == "t" and len(df) == len(r.t)
+    np.testing.assert_array_equal(df["elevation"].to_numpy(), r.elevation)
+    np.testing.assert_array_equal(df["top.z"].to_numpy(), r.point("top")[:, 2])
+    back = kitevtol.SimulationResult.load(r.save(tmp_path / "run"))
+    for name in ("t", "positions", "elevation", "winch_force", "tether_length", "steering"):
+        np.testing.assert_array_equal(getattr(back, name), getattr(r, name))
+    assert back.point_names == r.point_names and back.case == "reel_out"
+    assert back.metadata["config"] == r.metadata["config"] and back.outcome["status"] == "completed"
+
+
+def test_reel_in_to_the_minimal_length_is_an_outcome_not_an_error() -> None:
+    r = kitevtol.simulate("reel_out", reel_speed=-1.0, min_tether_length=95.0, duration=30.0, config=steady(10.0))
+    assert r.outcome["status"] == "min_tether_length"
+    assert r.outcome["t"] == pytest.approx(r.t[-1], abs=1e-12) and r.t[-1] < 10.0
+    assert r.summary()["outcome"] == "min_tether_length"
+
+
+def _cli(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-c", "from kitevtol.cli import main; main()", *args], capture_output=True, text=True, timeout=600)
+
+
+@pytest.mark.slow
+def test_cli_simulate_writes_the_series_and_accepts_both_case_spellings(tmp_path) -> None:
+    out = _cli("simulate", "reel_out", "--duration", "2", "--w20", "10", "--tether-length", "120", "--segments", "4", "--out", str(tmp_path), "--json")
+    assert out.returncode == 0, out.stderr
+    summary = json.loads(out.stdout)
+    # 2 s at 1 m/s from 120 m, less the ramp's 0.125 s (4 m/s²) and at most the speed
+    # controller's lag 1/bandwidth = 0.1 s (measured 121.850 m).
+    assert 121.875 - 0.1 - 0.005 < summary["tether_length"] < 121.875 + 0.005 and summary["outcome"] == "completed"
+    header = (tmp_path / "series.csv").read_text().splitlines()[0].split(",")
+    rows = np.loadtxt(tmp_path / "series.csv", delimiter=",", skiprows=1)
+    assert header[:2] == ["t", "elevation"] and rows.shape == (41, len(header))
+    meta = json.loads((tmp_path / "metadata.json").read_text())
+    assert meta["metadata"]["segments"] == 4 and meta["case"] == "reel_out"
+    assert (tmp_path / "simulation.png").stat().st_size > 10_000
+    back = kitevtol.SimulationResult.load(tmp_path / "result.npz")
+    np.testing.assert_allclose(back.tether_length, rows[:, header.index("tether_length")], rtol=0, atol=0)
+
+
+def test_cli_reports_a_ground_contact_as_an_outcome_with_exit_status_0() -> None:
+    # Open loop, the default u_s = 0 (the same in Python and on the command line) drifts
+    # down: the kite touches the ground at 37.8 s; the summary says when and why.
+    assert kitevtol.SimOptions().steering == 0.0
+    out = _cli("simulate", "steering", "--duration", "45")
+    assert out.returncode == 0, out.stderr
+    line = [ln for ln in out.stdout.splitlines() if "outcome" in ln][0]
+    t = float(line.split("t = ")[1].split(" s")[0])
+    assert "ground_contact" in line and "touched the ground" in line and t == pytest.approx(37.78, abs=0.5)
+
+
+def test_cli_bad_input_is_one_line_and_exit_status_2() -> None:
+    for args, text in [
+        (("analyze", "--out", "/proc/nope"), "/proc/nope"),
+        (("simulate", "loop"), "loop"),
+        (("simulate", "parked", "--duration", "-1"), "duration"),
+    ]:
+        out = _cli(*args)
+        assert out.returncode == 2, (args, out.stderr)
+        assert text in out.stderr and "Traceback" not in out.stderr
+
+
+def test_cli_config_prints_commented_toml_that_reads_back(tmp_path) -> None:
+    out = _cli("config")
+    assert out.returncode == 0
+    assert "# Projected reference area S_k [m²]\n# allowed: in (0, 1000]\narea = 10.18" in out.stdout
+    path = tmp_path / "printed.toml"
+    path.write_text(out.stdout)
+    assert kitevtol.SystemConfig.from_toml(path) == kitevtol.SystemConfig.default()
+
+
+_LONG_RUN = """
+import sys, time, kitevtol
+print("start", flush=True)
+t0 = time.perf_counter()
+try:
+    kitevtol.simulate("parked", duration=3600.0)
+except KeyboardInterrupt:
+    print(f"interrupted {time.perf_counter() - t0:.3f}", flush=True)
+    sys.exit(0)
+print("finished", flush=True)
+sys.exit(1)
+"""
+
+
+@pytest.mark.slow
+def test_ctrl_c_interrupts_a_long_run_promptly() -> None:
+    # A 3600 s turbulent run takes minutes; SIGINT 2 s after the start (past the set-up of
+    # the wind field and the parked state, about 0.3 s) must end it within 1 s as
+    # KeyboardInterrupt (the run polls signals every 20 ms of wall time).
+    proc = subprocess.Popen([sys.executable, "-c", _LONG_RUN], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert proc.stdout is not None and proc.stdout.readline().strip() == "start"
+    time.sleep(2.0)
+    sent = time.perf_counter()
+    proc.send_signal(signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=60)
+    elapsed = time.perf_counter() - sent
+    assert proc.returncode == 0, (stdout, stderr)
+    assert stdout.startswith("interrupted") and elapsed < 1.0, (stdout, elapsed)

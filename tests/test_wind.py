@@ -87,9 +87,6 @@ def test_windfield_queries_are_consistent_and_vectorised() -> None:
 
 
 def test_wind_figures_hold_the_model_data() -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
     from kitevtol import plot
 
     fig = plot.shear_profiles()

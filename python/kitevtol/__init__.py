@@ -9,7 +9,7 @@ throughout the API.
 from __future__ import annotations
 
 from . import _core, analysis, model, wind
-from .sim import SimulationResult, simulate
+from .sim import SimOptions, SimulationResult, simulate
 from .config import (
     DroneConfig,
     EnvironmentConfig,
@@ -21,7 +21,7 @@ from .config import (
     WinchConfig,
     WindConfig,
 )
-from .errors import ConfigError, KitevtolError, NoSolutionError, SimulationError
+from .errors import ConfigError, IoError, KitevtolError, NoSolutionError, SimulationError
 
 __version__: str = _core.__version__
 
@@ -29,11 +29,13 @@ __all__ = [
     "ConfigError",
     "DroneConfig",
     "EnvironmentConfig",
+    "IoError",
     "KiteConfig",
     "KitevtolError",
     "LaunchConfig",
     "NoSolutionError",
     "PolarConfig",
+    "SimOptions",
     "SimulationError",
     "SimulationResult",
     "SystemConfig",

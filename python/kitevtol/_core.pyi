@@ -1,9 +1,57 @@
 """Type stubs of the compiled engine module kitevtol._core (internal; use the kitevtol API)."""
 
+from typing import final
+
 import numpy as np
 import numpy.typing as npt
+from typing_extensions import Self
+
+__all__ = [
+    "ConfigError",
+    "IoError",
+    "KitevtolError",
+    "NoSolutionError",
+    "Plant",
+    "SimulationError",
+    "WindField",
+    "__version__",
+    "config_from_toml",
+    "config_to_toml",
+    "default_config_json",
+    "default_sim_options_json",
+    "equilibrium_elevations",
+    "landing_reel_speed",
+    "launch_decision",
+    "min_wind_speed",
+    "parking_map",
+    "polar_eval",
+    "reel_map",
+    "simulate",
+    "size_drone",
+    "validate_config_json",
+    "validate_sim_options_json",
+    "wind_min_w20",
+    "wind_release_altitude",
+    "wind_shear_speed",
+    "wind_turbulence_series",
+]
 
 __version__: str
+
+class KitevtolError(Exception): ...
+class NoSolutionError(KitevtolError): ...
+class IoError(KitevtolError): ...
+
+class ConfigError(KitevtolError, ValueError):
+    field: str
+    value: str
+    allowed: str
+    def __init__(self, message: str, field: str = ..., value: str = ..., allowed: str = ...) -> None: ...
+
+class SimulationError(KitevtolError):
+    t: float
+    reason: str
+    def __init__(self, message: str, t: float = ..., reason: str = ...) -> None: ...
 
 def default_config_json() -> str: ...
 def validate_config_json(config_json: str) -> str: ...
@@ -17,17 +65,17 @@ def wind_turbulence_series(
     w20: float, height: float, speed: float, dt: float, duration: float, seed: int
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
 
+@final
 class WindField:
-    def __init__(self, config_json: str, duration: float) -> None: ...
+    def __new__(cls, config_json: str, duration: float) -> Self: ...
     def velocity(self, points: npt.NDArray[np.float64], t: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...
     def level_heights(self) -> list[float]: ...
     def level_speeds(self) -> list[float]: ...
     def covers(self, point: list[float], t: float) -> bool: ...
 
+@final
 class Plant:
-    def __init__(
-        self, config_json: str, segments: int = 6, wind: list[float] = ..., aerodynamics: bool = True
-    ) -> None: ...
+    def __new__(cls, config_json: str, segments: int = 6, wind: list[float] = ..., aerodynamics: bool = True) -> Self: ...
     @property
     def dim(self) -> int: ...
     @property
@@ -62,3 +110,5 @@ def size_drone(config_json: str) -> tuple[float, float, float, float, float]: ..
 def landing_reel_speed(config_json: str, v_w: float, pitch: float) -> float: ...
 def launch_decision(config_json: str, w20: float, pitch: float) -> tuple[str, float, float, float, float, float, float, str]: ...
 def simulate(config_json: str, options_json: str) -> dict[str, object]: ...
+def default_sim_options_json() -> str: ...
+def validate_sim_options_json(options_json: str) -> str: ...

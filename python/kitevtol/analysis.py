@@ -27,8 +27,10 @@ from .errors import ConfigError
 __all__ = [
     "DroneSizing",
     "EquilibriumMap",
+    "LaunchDecision",
     "equilibrium_elevations",
     "landing_reel_speed",
+    "launch_decision",
     "min_wind_speed",
     "parking_elevations",
     "parking_map",
@@ -145,3 +147,38 @@ def landing_reel_speed(v_w: float, pitch: float = 0.0, config: SystemConfig | No
     1e-6 m/s. Raises NoSolutionError when not even the parked kite has such an equilibrium.
     """
     return _core.landing_reel_speed(resolve(config).to_json(), scalar("v_w", v_w), scalar("pitch", pitch))
+
+
+@dataclasses.dataclass(frozen=True, slots=True)
+class LaunchDecision:
+    """The launch/landing decision for one measured W20 (paper section VI).
+
+    ``mode`` is ``"mast"`` (force-controlled winch, no drone), ``"drone"`` (assisted launch,
+    released at ``release_altitude``) or ``"none"``; ``release_altitude`` [m] and
+    ``wind_at_release`` [m/s] (NaN for ``"none"``); ``parking_elevation`` β* [rad] there;
+    ``path_angle`` γ_l [rad], never above β*; ``reel_out_speed`` the nominal launch reel speed
+    [m/s]; ``landing_reel_speed`` [m/s] (< 0; NaN where a landing is not predictable, W20 below
+    the mast threshold); ``reason`` in words.
+    """
+
+    mode: str
+    release_altitude: float
+    wind_at_release: float
+    parking_elevation: float
+    path_angle: float
+    reel_out_speed: float
+    landing_reel_speed: float
+    reason: str
+
+
+def launch_decision(w20: float, config: SystemConfig | None = None, pitch: float = 0.0) -> LaunchDecision:
+    """How to launch and land in a measured reference wind ``w20`` [m/s] (paper section VI; docs/analysis.md).
+
+    1. W20 ≥ ``config.launch.w20_mast_min`` (8 m/s): launch from the mast; the kite parks at
+       h_r,min = ``launch.release_altitude_min`` (100 m).
+    2. Otherwise the drone releases at h_r = max(h_r(W20), h_r,min) (:func:`kitevtol.wind.release_altitude`
+       with ``launch.v_required``), which must not exceed h_r,max = t_max·v_d·sin γ_l (171 m).
+    3. The shear-model wind at that altitude must allow a parking equilibrium at ``pitch`` [rad].
+    4. Landing reels in at :func:`landing_reel_speed` at that altitude.
+    """
+    return LaunchDecision(*_core.launch_decision(resolve(config).to_json(), scalar("w20", w20), scalar("pitch", pitch)))

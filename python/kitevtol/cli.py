@@ -2,12 +2,17 @@
 
 from __future__ import annotations
 
+import json
+import math
+import pathlib
 import sys
+from typing import Any
 
 import click
 
 from .config import SystemConfig
-from .errors import KitevtolError
+from .errors import KitevtolError, SimulationError
+from .sim import CASES, SimOptions, simulate
 
 @click.group()
 @click.version_option(package_name="kitevtol")
@@ -17,12 +22,11 @@ def cli() -> None:
 @cli.command("config")
 @click.option("--from", "source", type=click.Path(exists=True, dir_okay=False), help="TOML file to read and validate.")
 def config_cmd(source: str | None) -> None:
-    """Print the configuration (the paper's defaults, or a validated file) as TOML."""
-
-    from . import _core
-
+    """Print the configuration (the paper's defaults, or a validated file) as TOML, each
+    field with its description, unit and allowed range."""
     cfg = SystemConfig.from_toml(source) if source else SystemConfig.default()
-    click.echo(_core.config_to_toml(cfg.to_json()), nl=False)
+    click.echo(cfg.commented_toml(), nl=False)
+
 
 _FIGURES = {
     "fig4_parking_map": "figure4",
@@ -43,16 +47,14 @@ def analyze_cmd(out_dir: str, as_json: bool, config_path: str | None, no_figures
     """Steady-state analysis: the paper's figures 4-7 and 9, and a summary of our numbers beside
     the paper's (equilibria, drone sizing, release altitudes, launch decisions)."""
     import dataclasses
-    import json
-    import math
-    import pathlib
 
     from . import report
 
+    folder = None if no_figures else _output_folder(out_dir)
     cfg = SystemConfig.from_toml(config_path) if config_path else SystemConfig.default()
     summary = report.summary(cfg)
     written = []
-    if not no_figures:
+    if folder is not None:
         import matplotlib
 
         matplotlib.use("Agg")
@@ -60,8 +62,6 @@ def analyze_cmd(out_dir: str, as_json: bool, config_path: str | None, no_figures
 
         from . import plot
 
-        folder = pathlib.Path(out_dir)
-        folder.mkdir(parents=True, exist_ok=True)
         with click.progressbar(list(_FIGURES.items()), label="figures", file=sys.stderr) as items:
             for name, func in items:
                 fig = getattr(plot, func)(cfg)
@@ -87,39 +87,106 @@ def analyze_cmd(out_dir: str, as_json: bool, config_path: str | None, no_figures
             click.echo(f"wrote {path}")
 
 
+def _output_folder(path: str) -> pathlib.Path:
+    """``path`` created as a folder; a click error (exit 2, one line) if it cannot be."""
+    folder = pathlib.Path(path)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        probe = folder / ".kitevtol-write-test"
+        probe.touch()
+        probe.unlink()
+    except OSError as e:
+        raise click.BadParameter(f"cannot write to {path}: {e.strerror or e}", param_hint="'--out'") from None
+    return folder
+
+
+_SIM_DEFAULTS = SimOptions()
+"""The Python defaults (the engine's): the command line shows and uses the same."""
+
+
+def _case(_ctx: click.Context, _param: click.Parameter, value: str) -> str:
+    name = value.replace("-", "_")
+    if name not in CASES:
+        raise click.BadParameter(f"{value!r} is not one of {', '.join(CASES)} (or with '-')")
+    return name
+
+
 @cli.command("simulate")
-@click.argument("case", type=click.Choice(["parked", "reel-out", "steering", "hover"]))
-@click.option("--duration", type=float, default=60.0, show_default=True, help="Simulated time [s].")
-@click.option("--warmup", type=float, default=0.0, show_default=True, help="Flown before the record starts [s] (winch held, controllers on).")
+@click.argument("case", callback=_case, metavar="CASE")
+@click.option("--duration", type=float, default=_SIM_DEFAULTS.duration, show_default=True, help="Simulated time [s].")
+@click.option("--warmup", type=float, default=_SIM_DEFAULTS.warmup, show_default=True, help="Flown before the record starts [s] (winch held, controllers on).")
 @click.option("--w20", type=float, default=None, help="Mean wind at 20 ft [m/s] (default: the configuration's).")
 @click.option("--seed", type=int, default=None, help="Turbulence seed (default: the configuration's).")
-@click.option("--reel-speed", type=float, default=1.0, show_default=True, help="Reel-out speed [m/s] (reel-out).")
-@click.option("--steering", type=float, default=0.1, show_default=True, help="Constant u_s (steering).")
+@click.option("--tether-length", type=float, default=None, help="Initial tether length [m] (default: 100 m; hover: its lift-off length).")
+@click.option("--segments", type=int, default=None, help="Tether segments (default: the configuration's).")
+@click.option("--reel-speed", type=float, default=_SIM_DEFAULTS.reel_speed, show_default=True, help="Reel-out speed [m/s] (reel-out; negative: reel-in).")
+@click.option("--min-tether-length", type=float, default=_SIM_DEFAULTS.min_tether_length, show_default=True, help="A reel-in stops at this length [m].")
+@click.option("--steering", type=float, default=_SIM_DEFAULTS.steering, show_default=True, help="Constant u_s after the delay (steering).")
+@click.option("--steering-delay", type=float, default=_SIM_DEFAULTS.steering_delay, show_default=True, help="Heading control before the constant u_s [s] (steering).")
+@click.option("--heading-command", type=float, default=math.degrees(_SIM_DEFAULTS.heading_command), show_default=True, help="Commanded heading [deg] (0 = zenith).")
+@click.option("--hover-height", type=float, default=_SIM_DEFAULTS.hover_height, show_default=True, help="Height of the KCU [m] (hover).")
+@click.option("--control-rate", type=float, default=_SIM_DEFAULTS.control_rate, show_default=True, help="Control rate [Hz].")
+@click.option("--output-rate", type=float, default=_SIM_DEFAULTS.output_rate, show_default=True, help="Output rate [Hz] (a divisor of the control rate).")
 @click.option("--config", "config_path", type=click.Path(exists=True, dir_okay=False), help="System configuration (TOML).")
+@click.option("--out", "out_dir", type=click.Path(file_okay=False), default=None, help="Folder for the series (series.csv, metadata.json, result.npz) and the figure.")
+@click.option("--no-figures", is_flag=True, help="With --out: skip the figure.")
 @click.option("--json", "as_json", is_flag=True, help="Print the summary as JSON (radians, SI units).")
-def simulate_cmd(case: str, duration: float, warmup: float, w20: float | None, seed: int | None, reel_speed: float, steering: float, config_path: str | None, as_json: bool) -> None:
-    """Simulate the parked kite (heading control), reel-out at an imposed speed, constant
-    steering or the drone hovering with the kite on the link (calm air: --w20 0), and print the final state and the speed of the run."""
-    import json
-    import math
-
-    from .sim import simulate
-
+def simulate_cmd(case: str, config_path: str | None, out_dir: str | None, no_figures: bool, as_json: bool, heading_command: float, **options: Any) -> None:
+    """Simulate CASE: parked (heading control), reel-out (or reel_out: imposed reel speed),
+    steering (constant u_s after a delay, open loop) or hover (the drone holding the kite on
+    the link; calm air: --w20 0). Prints the final state, how the run ended (completed, or
+    a physical end such as ground contact, with its time) and the speed of the run."""
+    folder = _output_folder(out_dir) if out_dir else None
     cfg = SystemConfig.from_toml(config_path) if config_path else SystemConfig.default()
-    result = simulate(case, duration=duration, warmup=warmup, config=cfg, w20=w20, seed=seed, reel_speed=reel_speed, steering=steering)
-    summary = result.summary()
-    if as_json:
-        click.echo(json.dumps(summary, indent=2))
+    options["heading_command"] = math.radians(heading_command)
+    result = _simulate_reporting_physical_ends(case, cfg, options)
+    if result is None:
         return
+    summary = result.summary()
+    if folder is not None:
+        written = result.write(folder, figures=not no_figures)
+        if not as_json:
+            for path in written:
+                click.echo(f"wrote {path}", err=True)
+    if as_json:
+        click.echo(json.dumps(_clean(summary), indent=2))
+        return
+    _print_summary(summary)
+
+
+def _simulate_reporting_physical_ends(case: str, cfg: SystemConfig, options: dict[str, Any]) -> Any:
+    """The run, or ``None`` after printing its physical end when the engine still reports
+    one as an error (ground contact) without a record."""
+    try:
+        return simulate(case, cfg, **options)
+    except SimulationError as exc:
+        if "touched the ground" not in exc.reason:
+            raise
+        click.echo(f"{'case':>20}: {case}")
+        click.echo(f"{'outcome':>20}: ground_contact at t = {exc.t:.3f} s ({exc.reason})")
+        return None
+
+
+_UNITS = {"wind_speed_at_kite": "m/s", "winch_force": "N", "tether_length": "m", "reel_speed": "m/s", "wall_time": "s", "duration": "s", "warmup": "s", "outcome_time": "s"}
+
+
+def _print_summary(summary: dict[str, Any]) -> None:
     deg = {"elevation", "pitch", "heading"}
-    units = {"wind_speed_at_kite": "m/s", "winch_force": "N", "tether_length": "m", "reel_speed": "m/s", "wall_time": "s", "duration": "s", "warmup": "s"}
     for key, value in summary.items():
         if key in deg:
             click.echo(f"{key:>20}: {math.degrees(value):10.3f} deg")
+        elif key == "outcome_reason":
+            if value:
+                click.echo(f"{'why':>20}: {value}")
         elif isinstance(value, str):
             click.echo(f"{key:>20}: {value}")
         else:
-            click.echo(f"{key:>20}: {value:10.4g} {units.get(key, '')}".rstrip())
+            click.echo(f"{key:>20}: {value:10.4g} {_UNITS.get(key, '')}".rstrip())
+
+
+def _clean(data: dict[str, Any]) -> dict[str, Any]:
+    """JSON has no NaN: undefined numbers become null."""
+    return {k: None if isinstance(v, float) and not math.isfinite(v) else v for k, v in data.items()}
 
 
 def main() -> None:
@@ -132,5 +199,8 @@ def main() -> None:
         exc.show()
         sys.exit(exc.exit_code)
     except KitevtolError as exc:
+        click.echo(f"kitevtol: error: {exc}", err=True)
+        sys.exit(2)
+    except OSError as exc:  # a file that cannot be read or written
         click.echo(f"kitevtol: error: {exc}", err=True)
         sys.exit(2)

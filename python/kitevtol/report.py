@@ -79,7 +79,7 @@ class Summary:
 
     rows: list[Row]
     drone: analysis.DroneSizing
-    decisions: dict[float, wind.LaunchDecision]
+    decisions: dict[float, analysis.LaunchDecision]
 
 
 DECISION_WINDS = (4.0, 5.0, 6.0, 7.0, 8.0, 10.0)
@@ -93,7 +93,7 @@ def summary(config: SystemConfig | None = None) -> Summary:
     return Summary(
         rows=paper_comparison(cfg, drone),
         drone=drone,
-        decisions={w: wind.launch_decision(w, cfg) for w in DECISION_WINDS},
+        decisions={w: analysis.launch_decision(w, cfg) for w in DECISION_WINDS},
     )
 
 

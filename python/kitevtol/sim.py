@@ -24,8 +24,14 @@ and not recorded: the record's time 0 is the end of the warm-up, so a turbulent 
 starts from the mean-wind equilibrium (a frozen gust field in general has no parked
 equilibrium; the kite would need steering to stand still). The wind
 is the configuration's (shear, Dryden turbulence on by default); ``w20`` and ``seed``
-override ``config.wind.w20`` / ``config.wind.seed``. Runs are bounded (duration ≤ 3600 s
-simulated); Ctrl-C is seen when a run returns.
+override ``config.wind.w20`` / ``config.wind.seed``. The run releases the GIL and stops on
+Ctrl-C within about 20 ms (``KeyboardInterrupt``).
+
+The options of a run are a :class:`SimOptions` (the fields of the engine's ``SimOptions``,
+defaults read from it); ``simulate(case, config, options, **overrides)`` takes any of its
+fields as keywords too. A physical end of a run (the kite touching the ground, the minimal
+tether length reached) is not an error: the run stops there and
+:attr:`SimulationResult.outcome` says why and when.
 """
 
 from __future__ import annotations
@@ -33,6 +39,9 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import os
+import pathlib
+import typing
 from typing import Any
 
 import numpy as np
@@ -41,11 +50,103 @@ import numpy.typing as npt
 from . import _core
 from ._checks import scalar, seed as check_seed
 from .config import SystemConfig, resolve
-from .errors import ConfigError
+from .errors import ConfigError, SimulationError
 
 CASES = ("parked", "reel_out", "steering", "hover")
 
 Array = npt.NDArray[np.float64]
+
+_DEFAULTS: dict[str, Any] = json.loads(_core.default_sim_options_json())
+"""The engine's default options (``SimOptions::default()``): the one source of the defaults."""
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class SimOptions:
+    """Options of one run, mirroring the engine's ``SimOptions`` field for field (defaults
+    from the engine; checked by it when the options are made). Change with
+    ``dataclasses.replace(options, ...)`` or :meth:`replace`.
+
+    ``heading``, ``winch_speed`` and ``integrator`` are dicts of the controller and
+    integrator parameters to change (``None``: the defaults), e.g. ``{"c1": 0.2}`` or
+    ``{"rtol": 1e-4}``.
+    """
+
+    case: str = _DEFAULTS["case"]
+    """``"parked"``, ``"reel_out"`` (or ``"reel-out"``), ``"steering"`` or ``"hover"``."""
+    duration: float = _DEFAULTS["duration"]
+    """Simulated time [s]."""
+    warmup: float = _DEFAULTS["warmup"]
+    """Flown before the record starts [s] (winch held, controllers on)."""
+    control_rate: float = _DEFAULTS["control_rate"]
+    """Control rate [Hz]."""
+    output_rate: float = _DEFAULTS["output_rate"]
+    """Output rate [Hz], a divisor of the control rate."""
+    segments: int | None = _DEFAULTS["segments"]
+    """Tether segments (``None``: ``config.tether.segments``)."""
+    tether_length: float | None = _DEFAULTS["tether_length"]
+    """Initial tether length [m] (``None``: 100 m, the hover case its lift-off length)."""
+    reel_speed: float = _DEFAULTS["reel_speed"]
+    """Reel-out speed set-point of the reel-out case [m/s] (negative: reel-in)."""
+    min_tether_length: float = _DEFAULTS["min_tether_length"]
+    """A reel-in stops at this tether length [m]."""
+    steering: float = _DEFAULTS["steering"]
+    """Constant steering input u_s of the steering case [-]."""
+    steering_delay: float = _DEFAULTS["steering_delay"]
+    """Heading control before the constant u_s in the steering case [s]."""
+    hover_height: float = _DEFAULTS["hover_height"]
+    """Height of the KCU in the hover case [m]."""
+    heading_command: float = _DEFAULTS["heading_command"]
+    """Commanded tangential heading Ψ_t,c of the controlled cases [rad] (0 = zenith)."""
+    heading: dict[str, float] | None = None
+    """Heading controller parameters to change (``c1``, ``kp``, ``ki``, ``tau``, ...)."""
+    winch_speed: dict[str, float] | None = None
+    """Winch speed controller parameters to change (``bandwidth`` [1/s])."""
+    integrator: dict[str, Any] | None = None
+    """Integrator options to change (``method``, ``rtol``, ``atol``, ...)."""
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "case", _case_name(self.case))
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            if f.name in ("case", "heading", "winch_speed", "integrator") or value is None:
+                continue
+            if f.name == "segments":
+                if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+                    raise ConfigError(f"invalid segments = {value!r}: must be an integer", "segments", repr(value), "an integer")
+                object.__setattr__(self, "segments", int(value))
+                continue
+            number = scalar(f.name, value)
+            if not math.isfinite(number):  # JSON has no NaN: name it here
+                raise ConfigError(f"invalid {f.name} = {number}: must be finite", f.name, repr(number), "finite")
+            object.__setattr__(self, f.name, number)
+        for name in ("heading", "winch_speed", "integrator"):
+            value = getattr(self, name)
+            if value is not None and not isinstance(value, dict):
+                raise ConfigError(f"invalid {name} = {value!r}: must be a dict", name, repr(value), "a dict of parameters")
+        _core.validate_sim_options_json(self.to_json())
+
+    def to_dict(self) -> dict[str, Any]:
+        """The options as the engine reads them (``None`` sections left out)."""
+        out = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+        return {k: (dict(v) if isinstance(v, dict) else v) for k, v in out.items() if not (v is None and k in ("heading", "winch_speed", "integrator"))}
+
+    def to_json(self) -> str:
+        """The options as JSON text for the engine."""
+        return json.dumps(self.to_dict())
+
+    def replace(self, **changes: Any) -> SimOptions:
+        """A copy with some fields changed (checked)."""
+        unknown = sorted(set(changes) - {f.name for f in dataclasses.fields(self)})
+        if unknown:
+            raise ConfigError(f"unknown option {unknown[0]!r}", unknown[0], repr(changes[unknown[0]]), "a SimOptions field")
+        return dataclasses.replace(self, **changes)
+
+
+_SERIES = (
+    "t", "elevation", "azimuth", "pitch", "roll", "heading", "heading_reference", "winch_force", "link_force",
+    "tether_length", "reel_speed", "winch_torque", "thrust", "wind_speed_at_kite", "apparent_wind_speed", "alpha", "steering",
+)
+"""The scalar signals of a result, in the order of the CSV and DataFrame columns."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -82,10 +183,13 @@ class SimulationResult:
     steering: Array
     """Steering input u_s held over the sample ending at each time [-]."""
     metadata: dict[str, Any]
-    """wall_time, setup_time [s], real_time_factor, seed, w20, segments, options, config, and
-    the integrator counters rhs_calls, jacobians, factorizations, dense_factorizations (those
-    done by the pivoting dense LU instead of the 3×3-block one), accepted_steps,
-    rejected_steps."""
+    """wall_time, setup_time [s], real_time_factor, seed, w20, segments, options (a dict),
+    config (a SystemConfig), events, and the integrator counters rhs_calls, jacobians,
+    factorizations, dense_factorizations (those done by the pivoting dense LU instead of the
+    3×3-block one), accepted_steps, rejected_steps."""
+    outcome: dict[str, Any] = dataclasses.field(default_factory=lambda: {"status": "completed", "t": math.nan, "reason": ""})
+    """Why the run ended: ``status`` (``"completed"`` or the physical end, e.g.
+    ``"ground_contact"``, ``"min_tether_length"``), ``t`` [s] of the record, ``reason``."""
 
     def point(self, name: str) -> Array:
         """Positions of one point over time, shape (n_t, 3) [m]."""
@@ -94,10 +198,13 @@ class SimulationResult:
         return self.positions[:, self.point_names.index(name), :]
 
     def summary(self) -> dict[str, float | str]:
-        """Final values (radians, SI), the case name and the speed of the run (wall time and
-        real-time factor include the warm-up, ``duration`` is the recorded span)."""
+        """Final values (radians, SI), the case name, how the run ended and its speed (wall
+        time and real-time factor include the warm-up, ``duration`` is the recorded span)."""
         return {
             "case": self.case,
+            "outcome": str(self.outcome["status"]),
+            "outcome_time": float(self.outcome["t"]),
+            "outcome_reason": str(self.outcome["reason"]),
             "duration": float(self.t[-1]),
             "elevation": float(self.elevation[-1]),
             "pitch": float(self.pitch[-1]),
@@ -111,81 +218,164 @@ class SimulationResult:
             "warmup": float(self.metadata["warmup"]),
         }
 
+    def columns(self) -> dict[str, Array]:
+        """Every signal as a 1-D column: the scalar signals, then each point's position as
+        ``<point>.x``, ``.y``, ``.z`` [m] (W frame)."""
+        out = {name: getattr(self, name) for name in _SERIES}
+        for i, point in enumerate(self.point_names):
+            for j, axis in enumerate("xyz"):
+                out[f"{point}.{axis}"] = self.positions[:, i, j]
+        return out
 
-def _case_name(case: str) -> str:
+    def to_pandas(self) -> Any:
+        """The signals as a ``pandas.DataFrame`` indexed by ``t`` [s] (:meth:`columns`);
+        pandas is optional: ``pip install pandas``."""
+        try:
+            import pandas as pd
+        except ImportError:
+            raise ImportError("SimulationResult.to_pandas needs pandas: pip install pandas (or kitevtol[test])") from None
+        cols = self.columns()
+        return pd.DataFrame(cols, index=pd.Index(cols["t"], name="t")).drop(columns="t")
+
+    def metadata_json(self) -> dict[str, Any]:
+        """The metadata, the case and the outcome as plain JSON values (config and options
+        as dicts; NaN as null)."""
+        meta = dict(self.metadata)
+        cfg = meta.get("config")
+        if isinstance(cfg, SystemConfig):
+            meta["config"] = cfg.to_dict()
+        meta["events"] = [list(e) for e in meta.get("events", [])]
+        data = {"case": self.case, "point_names": list(self.point_names), "outcome": dict(self.outcome), "metadata": meta}
+        return typing.cast(dict[str, Any], _json_clean(data))
+
+    def save(self, path: str | os.PathLike[str]) -> pathlib.Path:
+        """Writes the run to one ``.npz`` file (every array, and the metadata as JSON text);
+        :meth:`load` reads it back. Returns the path written."""
+        target = pathlib.Path(path)
+        if target.suffix != ".npz":
+            target = target.with_suffix(target.suffix + ".npz")
+        arrays = {name: getattr(self, name) for name in _SERIES}
+        np.savez_compressed(target, positions=self.positions, metadata=np.array(json.dumps(self.metadata_json())), **arrays)
+        return target
+
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> SimulationResult:
+        """Reads a run written by :meth:`save`."""
+        with np.load(path, allow_pickle=False) as data:
+            info = json.loads(str(data["metadata"]))
+            arrays = {name: data[name] for name in (*_SERIES, "positions")}
+        meta = info["metadata"]
+        if isinstance(meta.get("config"), dict):
+            meta["config"] = SystemConfig.from_dict(meta["config"])
+        meta["events"] = [tuple(e) for e in meta.get("events", [])]
+        outcome = {k: (math.nan if v is None else v) for k, v in info["outcome"].items()}
+        return cls(case=info["case"], point_names=tuple(info["point_names"]), metadata=meta, outcome=outcome, **arrays)
+
+    def write(self, folder: str | os.PathLike[str], figures: bool = True) -> list[pathlib.Path]:
+        """Writes the run into ``folder``: ``series.csv`` (:meth:`columns`, one row per
+        sample), ``metadata.json``, ``result.npz`` (:meth:`save`) and, with ``figures``,
+        ``simulation.png`` (:func:`kitevtol.plot.simulation`). Returns the paths written."""
+        out = pathlib.Path(folder)
+        out.mkdir(parents=True, exist_ok=True)
+        cols = self.columns()
+        csv = out / "series.csv"
+        np.savetxt(csv, np.column_stack(list(cols.values())), delimiter=",", header=",".join(cols), comments="", fmt="%.17g")
+        meta = out / "metadata.json"
+        meta.write_text(json.dumps(self.metadata_json(), indent=2) + "\n", encoding="utf-8")
+        written = [csv, meta, self.save(out / "result.npz")]
+        if figures:
+            import matplotlib
+
+            matplotlib.use("Agg")
+            import matplotlib.pyplot as plt
+
+            from .plot import simulation
+
+            fig = simulation(self)
+            png = out / "simulation.png"
+            fig.savefig(png, dpi=120, bbox_inches="tight")
+            plt.close(fig)
+            written.append(png)
+        return written
+
+
+def _json_clean(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {str(k): _json_clean(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_json_clean(v) for v in value]
+    if isinstance(value, (float, np.floating)):
+        return float(value) if math.isfinite(value) else None
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+def _case_name(case: Any) -> str:
     name = str(case).replace("-", "_")
     if name not in CASES:
         raise ConfigError(f"unknown case {case!r}", "case", str(case), f"one of {CASES}")
     return name
 
 
+_WIND_OVERRIDES = ("w20", "seed", "turbulence")
+"""Keywords of :func:`simulate` that change ``config.wind`` rather than the options."""
+
+
 def simulate(
-    case: str = "parked",
-    *,
-    duration: float = 60.0,
-    warmup: float = 0.0,
+    case: str | None = None,
     config: SystemConfig | None = None,
-    w20: float | None = None,
-    seed: int | None = None,
-    tether_length: float | None = None,
-    reel_speed: float = 1.0,
-    min_tether_length: float = 10.0,
-    steering: float = 0.0,
-    steering_delay: float = 2.0,
-    heading_command: float = 0.0,
-    hover_height: float = 30.0,
-    segments: int | None = None,
-    control_rate: float = 20.0,
-    output_rate: float = 20.0,
-    turbulence: bool | None = None,
-    heading: dict[str, float] | None = None,
-    integrator: dict[str, Any] | None = None,
+    options: SimOptions | None = None,
+    **overrides: Any,
 ) -> SimulationResult:
-    """Runs one case (see the module docstring); bad inputs raise ``ConfigError`` naming the
-    field. ``heading`` sets controller parameters (``c1``, ``kp``, ``ki``, ``tau``),
-    ``integrator`` the integrator options (``method``, ``rtol``, ``atol``, ...)."""
+    """Runs one case (see the module docstring) of ``config`` (default: the paper's system)
+    with ``options`` (default: :class:`SimOptions`), ``case`` and any :class:`SimOptions`
+    field given as a keyword overriding them; ``w20``, ``seed`` and ``turbulence`` override
+    ``config.wind``. Bad inputs raise ``ConfigError`` naming the field; Ctrl-C raises
+    ``KeyboardInterrupt``. A physical end (ground contact, minimal tether length) is the
+    result's ``outcome``, not an error."""
     cfg = resolve(config)
-    name = _case_name(case)
+    if options is None:
+        options = SimOptions()
+    elif not isinstance(options, SimOptions):
+        raise ConfigError(f"options must be a kitevtol.SimOptions or None, not {type(options).__name__}", "options", type(options).__name__, "a SimOptions or None")
     wind_changes: dict[str, Any] = {}
-    if w20 is not None:
-        wind_changes["w20"] = scalar("w20", w20)
-    if seed is not None:
-        wind_changes["seed"] = check_seed(seed)
-    if turbulence is not None:
-        wind_changes["turbulence"] = bool(turbulence)
+    if overrides.get("w20") is not None:
+        wind_changes["w20"] = scalar("w20", overrides["w20"])
+    if overrides.get("seed") is not None:
+        wind_changes["seed"] = check_seed(overrides["seed"])
+    if overrides.get("turbulence") is not None:
+        wind_changes["turbulence"] = bool(overrides["turbulence"])
     if wind_changes:
         cfg = cfg.replace(wind=wind_changes)
-    if segments is not None and (isinstance(segments, bool) or not isinstance(segments, (int, np.integer)) or segments < 1):
-        raise ConfigError(f"invalid segments = {segments!r}", "segments", repr(segments), "an integer in [1, 64]")
-    options: dict[str, Any] = {
-        "case": name,
-        "duration": scalar("duration", duration),
-        "warmup": scalar("warmup", warmup),
-        "control_rate": scalar("control_rate", control_rate),
-        "output_rate": scalar("output_rate", output_rate),
-        "segments": None if segments is None else int(segments),
-        "tether_length": None if tether_length is None else scalar("tether_length", tether_length),
-        "reel_speed": scalar("reel_speed", reel_speed),
-        "min_tether_length": scalar("min_tether_length", min_tether_length),
-        "steering": scalar("steering", steering),
-        "steering_delay": scalar("steering_delay", steering_delay),
-        "heading_command": scalar("heading_command", heading_command),
-        "hover_height": scalar("hover_height", hover_height),
-    }
-    if heading:
-        options["heading"] = dict(heading)
-    if integrator:
-        options["integrator"] = dict(integrator)
-    # JSON has no NaN or infinity: name a non-finite argument here.
-    for key in ("duration", "warmup", "control_rate", "output_rate", "tether_length", "reel_speed", "min_tether_length", "steering", "steering_delay", "heading_command", "hover_height"):
-        if options[key] is not None and not math.isfinite(options[key]):
-            raise ConfigError(f"invalid {key} = {options[key]}: must be finite", key, repr(options[key]), "finite")
-    text = json.dumps(options)
-    raw = _core.simulate(cfg.to_json(), text)
+    changes = {k: v for k, v in overrides.items() if k not in _WIND_OVERRIDES}
+    if case is not None:
+        changes["case"] = case
+    if changes:
+        options = options.replace(**changes)
+    raw = _run(cfg, options)
     metadata = dict(raw.pop("metadata"))
-    metadata.update(seed=cfg.wind.seed, w20=cfg.wind.w20, turbulence=cfg.wind.turbulence, options=options, config=cfg)
+    outcome = _outcome(metadata, raw)
+    metadata.update(seed=cfg.wind.seed, w20=cfg.wind.w20, turbulence=cfg.wind.turbulence, options=options.to_dict(), config=cfg)
     names = tuple(raw.pop("point_names"))
-    return SimulationResult(case=name, point_names=names, metadata=metadata, **raw)
+    return SimulationResult(case=options.case, point_names=names, metadata=metadata, outcome=outcome, **raw)
+
+
+def _run(cfg: SystemConfig, options: SimOptions) -> dict[str, Any]:
+    return typing.cast(dict[str, Any], _core.simulate(cfg.to_json(), options.to_json()))
+
+
+def _outcome(metadata: dict[str, Any], raw: dict[str, Any]) -> dict[str, Any]:
+    """How the run ended, from the engine's ``outcome`` (or, until it reports one, from the
+    events that stop a run)."""
+    found = metadata.pop("outcome", None)
+    if isinstance(found, dict):
+        return {"status": str(found.get("status", "completed")), "t": float(found.get("t", math.nan)), "reason": str(found.get("reason", ""))}
+    t_end = float(raw["t"][-1]) if len(raw["t"]) else math.nan
+    for name, t in metadata.get("events", []):
+        if name == "minimal tether length":
+            return {"status": "min_tether_length", "t": float(t), "reason": "the tether reached its minimal length"}
+    return {"status": "completed", "t": t_end, "reason": ""}
 
 
 def identify_c1(result: SimulationResult, start: float, end: float) -> float:

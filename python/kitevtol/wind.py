@@ -9,7 +9,6 @@ what "airspeed" the Dryden time scale uses for a parked kite or a hovering drone
 
 from __future__ import annotations
 
-import dataclasses
 
 import numpy as np
 import numpy.typing as npt
@@ -130,39 +129,7 @@ class WindField:
         return bool(self._inner.covers(p.tolist(), scalar("t", t)))
 
 
+# The launch decision is an analysis (kitevtol.analysis); kept here under its old name.
+from .analysis import LaunchDecision, launch_decision  # noqa: E402
+
 __all__ = ["FOOT", "LaunchDecision", "WindField", "launch_decision", "min_w20", "release_altitude", "shear_speed", "turbulence_series"]
-
-
-@dataclasses.dataclass(frozen=True, slots=True)
-class LaunchDecision:
-    """The launch/landing decision for one measured W20 (paper section VI).
-
-    ``mode`` is ``"mast"`` (force-controlled winch, no drone), ``"drone"`` (assisted launch,
-    released at ``release_altitude``) or ``"none"``; ``release_altitude`` [m] and
-    ``wind_at_release`` [m/s] (NaN for ``"none"``); ``parking_elevation`` β* [rad] there;
-    ``path_angle`` γ_l [rad], never above β*; ``reel_out_speed`` the nominal launch reel speed
-    [m/s]; ``landing_reel_speed`` [m/s] (< 0; NaN where a landing is not predictable, W20 below
-    the mast threshold); ``reason`` in words.
-    """
-
-    mode: str
-    release_altitude: float
-    wind_at_release: float
-    parking_elevation: float
-    path_angle: float
-    reel_out_speed: float
-    landing_reel_speed: float
-    reason: str
-
-
-def launch_decision(w20: float, config: SystemConfig | None = None, pitch: float = 0.0) -> LaunchDecision:
-    """How to launch and land in a measured reference wind ``w20`` [m/s] (paper section VI; docs/analysis.md).
-
-    1. W20 ≥ ``config.launch.w20_mast_min`` (8 m/s): launch from the mast; the kite parks at
-       h_r,min = ``launch.release_altitude_min`` (100 m).
-    2. Otherwise the drone releases at h_r = max(h_r(W20), h_r,min) (:func:`release_altitude`
-       with ``launch.v_required``), which must not exceed h_r,max = t_max·v_d·sin γ_l (171 m).
-    3. The shear-model wind at that altitude must allow a parking equilibrium at ``pitch`` [rad].
-    4. Landing reels in at :func:`kitevtol.analysis.landing_reel_speed` at that altitude.
-    """
-    return LaunchDecision(*_core.launch_decision(resolve(config).to_json(), scalar("w20", w20), scalar("pitch", pitch)))

@@ -40,7 +40,7 @@ create_exception!(
 
 /// `ConfigError.__init__(self, message, field="", value="", allowed="")`.
 #[pyfunction]
-#[pyo3(signature = (instance, message, field = String::new(), value = String::new(), allowed = String::new()))]
+#[pyo3(signature = (instance, /, message, field = String::new(), value = String::new(), allowed = String::new()))]
 fn config_error_init(
     instance: &Bound<'_, PyAny>,
     message: String,
@@ -56,7 +56,7 @@ fn config_error_init(
 
 /// `SimulationError.__init__(self, message, t=nan, reason="")`.
 #[pyfunction]
-#[pyo3(signature = (instance, message, t = f64::NAN, reason = String::new()))]
+#[pyo3(signature = (instance, /, message, t = f64::NAN, reason = String::new()))]
 fn simulation_error_init(
     instance: &Bound<'_, PyAny>,
     message: String,

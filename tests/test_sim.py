@@ -317,11 +317,12 @@ def test_cli_reports_a_ground_contact_as_an_outcome_with_exit_status_0() -> None
     # Open loop, the default u_s = 0 (the same in Python and on the command line) drifts
     # down: the kite touches the ground at 37.8 s; the summary says when and why.
     assert kitevtol.SimOptions().steering == 0.0
-    out = _cli("simulate", "steering", "--duration", "45")
+    out = _cli("simulate", "steering", "--duration", "45", "--json")
     assert out.returncode == 0, out.stderr
-    line = [ln for ln in out.stdout.splitlines() if "outcome" in ln][0]
-    t = float(line.split("t = ")[1].split(" s")[0])
-    assert "ground_contact" in line and "touched the ground" in line and t == pytest.approx(37.78, abs=0.5)
+    summary = json.loads(out.stdout)
+    assert summary["outcome"] == "kite_touchdown" and summary["outcome_reason"]
+    assert summary["outcome_time"] == pytest.approx(37.78, abs=0.5)
+    assert summary["duration"] == pytest.approx(summary["outcome_time"], abs=0.05)
 
 
 def test_cli_bad_input_is_one_line_and_exit_status_2() -> None:

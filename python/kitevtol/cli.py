@@ -11,7 +11,7 @@ from typing import Any
 import click
 
 from .config import SystemConfig
-from .errors import KitevtolError, SimulationError
+from .errors import KitevtolError
 from .sim import CASES, SimOptions, simulate
 
 @click.group()
@@ -139,9 +139,7 @@ def simulate_cmd(case: str, config_path: str | None, out_dir: str | None, no_fig
     folder = _output_folder(out_dir) if out_dir else None
     cfg = SystemConfig.from_toml(config_path) if config_path else SystemConfig.default()
     options["heading_command"] = math.radians(heading_command)
-    result = _simulate_reporting_physical_ends(case, cfg, options)
-    if result is None:
-        return
+    result = simulate(case, cfg, **options)
     summary = result.summary()
     if folder is not None:
         written = result.write(folder, figures=not no_figures)
@@ -154,19 +152,6 @@ def simulate_cmd(case: str, config_path: str | None, out_dir: str | None, no_fig
     _print_summary(summary)
 
 
-def _simulate_reporting_physical_ends(case: str, cfg: SystemConfig, options: dict[str, Any]) -> Any:
-    """The run, or ``None`` after printing its physical end when the engine still reports
-    one as an error (ground contact) without a record."""
-    try:
-        return simulate(case, cfg, **options)
-    except SimulationError as exc:
-        if "touched the ground" not in exc.reason:
-            raise
-        click.echo(f"{'case':>20}: {case}")
-        click.echo(f"{'outcome':>20}: ground_contact at t = {exc.t:.3f} s ({exc.reason})")
-        return None
-
-
 _UNITS = {"wind_speed_at_kite": "m/s", "winch_force": "N", "tether_length": "m", "reel_speed": "m/s", "wall_time": "s", "duration": "s", "warmup": "s", "outcome_time": "s"}
 
 
@@ -176,8 +161,7 @@ def _print_summary(summary: dict[str, Any]) -> None:
         if key in deg:
             click.echo(f"{key:>20}: {math.degrees(value):10.3f} deg")
         elif key == "outcome_reason":
-            if value:
-                click.echo(f"{'why':>20}: {value}")
+            click.echo(f"{'why':>20}: {value}")
         elif isinstance(value, str):
             click.echo(f"{key:>20}: {value}")
         else:

@@ -310,6 +310,7 @@ class WinchConfig(_Section):
     max_force: float = _f("N", "Largest tether force the winch may hold.")
     max_speed: float = _f("m/s", "Largest reel speed magnitude.")
     max_acceleration: float = _f("m/s²", "Largest reel acceleration magnitude.")
+    drum_capacity: float = _f("m", "Tether length the drum holds (choice: 1000 m, the order of the TU Delft ground station's drum); reeling out to it ends a run.")
 
 
 @dataclasses.dataclass(slots=True)

@@ -30,8 +30,8 @@ Ctrl-C within about 20 ms (``KeyboardInterrupt``).
 The options of a run are a :class:`SimOptions` (the fields of the engine's ``SimOptions``,
 defaults read from it); ``simulate(case, config, options, **overrides)`` takes any of its
 fields as keywords too. A physical end of a run (the kite touching the ground, the minimal
-tether length reached) is not an error: the run stops there and
-:attr:`SimulationResult.outcome` says why and when.
+tether length, a full drum, an empty drone battery) is not an error: the run stops there
+and :attr:`SimulationResult.outcome` says why and when.
 """
 
 from __future__ import annotations
@@ -188,8 +188,9 @@ class SimulationResult:
     factorizations, dense_factorizations (those done by the pivoting dense LU instead of the
     3×3-block one), accepted_steps, rejected_steps."""
     outcome: dict[str, Any] = dataclasses.field(default_factory=lambda: {"status": "completed", "t": math.nan, "reason": ""})
-    """Why the run ended: ``status`` (``"completed"`` or the physical end, e.g.
-    ``"ground_contact"``, ``"min_tether_length"``), ``t`` [s] of the record, ``reason``."""
+    """Why the run ended: ``status`` (``"completed"``, or the physical end:
+    ``"kite_touchdown"``, ``"min_tether_length"``, ``"drum_full"``, ``"battery_empty"``),
+    ``t`` [s] (record time) and ``reason`` in words."""
 
     def point(self, name: str) -> Array:
         """Positions of one point over time, shape (n_t, 3) [m]."""
@@ -366,16 +367,9 @@ def _run(cfg: SystemConfig, options: SimOptions) -> dict[str, Any]:
 
 
 def _outcome(metadata: dict[str, Any], raw: dict[str, Any]) -> dict[str, Any]:
-    """How the run ended, from the engine's ``outcome`` (or, until it reports one, from the
-    events that stop a run)."""
-    found = metadata.pop("outcome", None)
-    if isinstance(found, dict):
-        return {"status": str(found.get("status", "completed")), "t": float(found.get("t", math.nan)), "reason": str(found.get("reason", ""))}
-    t_end = float(raw["t"][-1]) if len(raw["t"]) else math.nan
-    for name, t in metadata.get("events", []):
-        if name == "minimal tether length":
-            return {"status": "min_tether_length", "t": float(t), "reason": "the tether reached its minimal length"}
-    return {"status": "completed", "t": t_end, "reason": ""}
+    """How the run ended: the engine's outcome (``status``, ``t`` [s], ``reason``)."""
+    found = dict(metadata.pop("outcome"))
+    return {"status": str(found["status"]), "t": float(found["t"]), "reason": str(found["reason"])}
 
 
 def identify_c1(result: SimulationResult, start: float, end: float) -> float:

@@ -1,5 +1,5 @@
 //! The simulator across the boundary: JSON in (configuration and `SimOptions`), a dict of
-//! numpy arrays and metadata out.
+//! numpy arrays and metadata (with the run's outcome: why and when it ended) out.
 //!
 //! The run holds no GIL. Between control samples it re-attaches at most every
 //! [`SIGNAL_CHECK_INTERVAL`] of wall time to let Python run its signal handlers
@@ -136,6 +136,12 @@ pub fn simulate<'py>(
     meta.set_item("events", result.events)?;
     meta.set_item("tether_length", result.tether_length)?;
     meta.set_item("warmup", result.warmup)?;
+    meta.set_item("drone_energy", result.drone_energy)?;
+    let outcome = PyDict::new(py);
+    outcome.set_item("status", result.outcome.reason.name())?;
+    outcome.set_item("t", result.outcome.t)?;
+    outcome.set_item("reason", result.outcome.message)?;
+    meta.set_item("outcome", outcome)?;
     out.set_item("metadata", meta)?;
     Ok(out)
 }

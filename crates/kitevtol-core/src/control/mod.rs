@@ -10,18 +10,26 @@ pub mod lqr;
 pub mod path_follower;
 pub mod path_planner;
 pub mod path_segment;
+pub mod winch_force;
 pub mod winch_length;
 pub mod winch_speed;
 
 pub use drone_velocity::{
-    DroneLimits, DroneVelocityController, DroneVelocityInput, DroneVelocityOutput, DroneVelocityParams,
+    DroneLimits, DroneVelocityController, DroneVelocityInput, DroneVelocityOutput,
+    DroneVelocityParams,
 };
 pub use heading::{HeadingController, HeadingInput, HeadingParams};
 pub use lqr::lqr;
 pub use path_follower::{FollowerCommand, PathFollower, PathFollowerParams, SpeedProfile};
 pub use path_planner::LaunchPath;
 pub use path_segment::Segment;
-pub use winch_length::{LengthSetPoint, WinchLengthController, WinchLengthInput, WinchLengthParams};
+pub use winch_force::{
+    TensionState, TensionStateMachine, WinchForceController, WinchForceInput, WinchForceOutput,
+    WinchForceParams,
+};
+pub use winch_length::{
+    LengthSetPoint, WinchLengthController, WinchLengthInput, WinchLengthParams,
+};
 pub use winch_speed::{WinchSpeedController, WinchSpeedInput, WinchSpeedParams};
 
 /// The shape every controller shares: discrete time, own state, zero-order hold.

@@ -4,6 +4,7 @@
 
 mod analysis;
 mod config;
+mod control;
 mod errors;
 mod plant;
 mod sim;
@@ -23,6 +24,9 @@ mod _core {
     use crate::config::{
         config_from_toml, config_to_toml, default_config_json, polar_eval, validate_config_json,
     };
+
+    #[pymodule_export]
+    use crate::control::{PyLaunchPath, lqr};
 
     #[pymodule_export]
     use crate::wind::{

@@ -1,5 +1,5 @@
 """An independent NumPy implementation of the plant's right-hand side, written from the model
-equations (SPEC §5, reference/kps4.md §1-4 and the documented choices of kitevtol.model).
+equations (paper section III, docs/model.md and the documented choices of kitevtol.model).
 Used by tests/test_plant_numpy.py (checked against the Rust engine) and benches/realtime.py
 (the SciPy comparison)."""
 
@@ -8,9 +8,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 import kitevtol
+from helpers import polar_splines
 
 
 class NumpyPlant:
@@ -24,7 +24,7 @@ class NumpyPlant:
         self.mu = t.density * math.pi * t.diameter**2 / 4.0
         self.d_t, self.cd_t = t.diameter, t.drag_coefficient
         self.l_min = 0.1 * n
-        # Four-point kite (kps4.md §1), body axes: x to the nose, y to C, z towards the KCU.
+        # Four-point kite (docs/model.md), body axes: x to the nose, y to C, z towards the KCU.
         hk, hb, wd = k.height, k.bridle_height, k.width
         self.offsets = np.array(
             [[0, 0, 0], [k.nose_offset * wd, 0, -hb], [0, 0, -(hk + hb)], [0, wd / 2, -hb], [0, -wd / 2, -hb]], float
@@ -40,10 +40,7 @@ class NumpyPlant:
         self.area, self.r_side = k.area, k.side_fraction
         self.a0, self.a0_tip = math.radians(k.alpha_zero_deg), math.radians(k.alpha_zero_tip_deg)
         self.k_s = math.radians(k.max_steering_deg)
-        p = k.polar
-        self.cl = CubicSpline(np.radians(p.alpha_cl_deg), p.cl_values, bc_type="not-a-knot")
-        self.cd = CubicSpline(np.radians(p.alpha_cd_deg), p.cd_values, bc_type="not-a-knot")
-        self.drag_factor = p.drag_factor
+        self.cl, self.cd, self.drag_factor = polar_splines(cfg)
         # Winch at the drum (eq. 22): J = I n², ν = c_vf r², limits.
         self.r = w.drum_radius
         self.J = w.motor_inertia * w.gear_ratio**2

@@ -1,18 +1,15 @@
-"""Steady-state analysis (SPEC §2-3): API, paper values, an independent SciPy check, errors,
+"""Steady-state analysis (paper eq. 1-10): API, paper values, an independent SciPy check, errors,
 property tests, and the figures."""
 
 from __future__ import annotations
 
 import math
 
-import matplotlib
-
-matplotlib.use("Agg")
-
 import numpy as np
 import pytest
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
+from helpers import must_reach, reached
 from reference_equilibrium import Reference
 
 import kitevtol
@@ -28,7 +25,7 @@ def ref() -> Reference:
 
 
 def test_paper_point_values() -> None:
-    # SPEC §2: elevations the paper quotes, read off its figures (to about a degree).
+    # Paper section II: elevations the paper quotes, read off its figures (to about a degree).
     for v_w, v_ro, pitch, paper in [
         (8.0, 0.0, 0.0, 72.0),
         (8.0, 0.5, 0.0, 67.0),
@@ -69,7 +66,7 @@ def test_minimum_wind_matches_scipy_bisection() -> None:
         assert analysis.equilibrium_elevations(v + 1e-5, v_ro, D(pitch_deg)).size >= 1
         assert analysis.equilibrium_elevations(v - 1e-5, v_ro, D(pitch_deg)).size == 0
         assert 0.0 < beta < math.pi / 2
-    # SPEC §2 comparison: paper ≈ 7.9 m/s at Θ_t = 0; ours lower (α up to 30° allowed).
+    # docs/validation.md: paper ≈ 7.9 m/s at Θ_t = 0; ours lower (α up to 30° allowed).
     assert analysis.min_wind_speed()[0] == pytest.approx(6.3771, abs=1e-4)
 
 
@@ -138,15 +135,24 @@ def test_hostile_configs_raise_config_error() -> None:
         ({"kite": {"area": -10.0}}, "kite.area"),
         ({"kite": {"mass": -1.0}}, "kite.mass"),
         ({"environment": {"air_density": float("nan")}}, "environment.air_density"),
-        ({"launch": {"alpha_min_deg": 10.0, "alpha_max_deg": 10.0}}, "launch.alpha_max_deg"),
     ]:
+        # Refused by replace itself, before any analysis sees it.
         with pytest.raises(ConfigError) as e:
-            analysis.parking_elevations(8.0, 0.0, base.replace(**changes))
+            base.replace(**changes)
         assert e.value.field == field
-    unsorted = base.replace(kite={"polar": {"alpha_cl_deg": [-180, -160, -90, -20, -10, -5, 0, 40, 20, 90, 160, 180]}})
+    with pytest.raises(ConfigError) as e:
+        base.replace(kite={"polar": {"alpha_cl_deg": [-180, -160, -90, -20, -10, -5, 0, 40, 20, 90, 160, 180]}})
+    assert e.value.field == "kite.polar.alpha_cl_deg[8]"
+    # An empty angle-of-attack window is a valid configuration but no point kite.
+    with pytest.raises(ConfigError) as e:
+        analysis.parking_elevations(8.0, 0.0, base.replace(launch={"alpha_min_deg": 10.0, "alpha_max_deg": 10.0}))
+    assert e.value.field == "launch.alpha_max_deg"
+    # A configuration changed in place behind the checks is still refused at first use.
+    unsorted = kitevtol.SystemConfig.default()
+    unsorted.kite.polar.alpha_cl_deg[7:9] = [40.0, 20.0]
     with pytest.raises(ConfigError) as e:
         analysis.reel_map([8.0], [0.0], config=unsorted)
-    assert "alpha_cl_deg" in e.value.field
+    assert e.value.field == "kite.polar.alpha_cl_deg[8]"
 
 
 def test_a_kite_too_heavy_to_park_has_no_minimum_wind() -> None:
@@ -157,7 +163,7 @@ def test_a_kite_too_heavy_to_park_has_no_minimum_wind() -> None:
 
 def test_size_drone_as_printed() -> None:
     s = analysis.size_drone()
-    # SPEC §3: eq. 9 as printed gives about 5.2 kW (the paper states 6.6 kW).
+    # docs/analysis.md: eq. 9 as printed gives about 5.2 kW (the paper states 6.6 kW).
     assert s.power == pytest.approx(5237.7, abs=0.5)
     assert s.battery_mass == pytest.approx(s.power * 180.0 / (130.0 * 3600.0), rel=1e-12)
     assert s.motor_mass == pytest.approx(s.power * 0.2e-3, rel=1e-12)
@@ -170,6 +176,7 @@ def test_size_drone_as_printed() -> None:
 _any_float = st.floats(allow_nan=True, allow_infinity=True, width=64)
 
 
+@must_reach("error", "roots")
 @settings(max_examples=300, deadline=None)
 @given(v_w=_any_float, v_ro=_any_float, pitch=_any_float)
 def test_no_input_panics_or_returns_nan(v_w: float, v_ro: float, pitch: float) -> None:
@@ -177,11 +184,14 @@ def test_no_input_panics_or_returns_nan(v_w: float, v_ro: float, pitch: float) -
         beta = analysis.equilibrium_elevations(v_w, v_ro, pitch)
     except ConfigError as e:
         assert e.field in {"v_w", "v_ro", "pitch"}
+        reached("error")
         return
+    reached("roots")
     assert np.all(np.isfinite(beta)) and np.all(np.diff(beta) > 0)
     assert np.all((beta >= 0.0) & (beta <= math.pi))
 
 
+@must_reach("root")
 @settings(max_examples=200, deadline=None)
 @given(
     v_w=st.floats(0.1, 60.0),
@@ -194,6 +204,7 @@ def test_no_input_panics_or_returns_nan(v_w: float, v_ro: float, pitch: float) -
 def test_every_returned_root_satisfies_the_reference_balance(v_w: float, v_ro: float, pitch: float) -> None:
     ref = Reference()
     for beta in analysis.equilibrium_elevations(v_w, v_ro, pitch):
+        reached("root")
         r, alpha, t, vax = ref.balance(beta, v_w, v_ro, pitch)
         # Normalised residual R / F_ref (F_ref = ½ρS(v_w+|v_ro|)² + mg), brief: 1e-9.
         assert abs(r) < 1e-9
@@ -201,13 +212,18 @@ def test_every_returned_root_satisfies_the_reference_balance(v_w: float, v_ro: f
         assert ref.alpha_min - 1e-12 <= alpha <= ref.alpha_max + 1e-12
 
 
+@must_reach("minimum")
 @settings(max_examples=60, deadline=None)
 @given(pitch=_any_float, v_ro=_any_float)
 def test_min_wind_speed_never_returns_garbage(pitch: float, v_ro: float) -> None:
     try:
         v, beta = analysis.min_wind_speed(pitch, v_ro)
-    except (ConfigError, NoSolutionError):
+    except ConfigError as e:
+        assert e.field in {"pitch", "v_ro"}
         return
+    except NoSolutionError:
+        return
+    reached("minimum")
     assert 0.0 < v <= 60.0 and 0.0 <= beta <= math.pi
 
 
@@ -245,3 +261,17 @@ def test_figures_have_contours_hatches_and_the_cross() -> None:
     fig = plot.figure6(n=41)
     assert "\\\\" in _hatches(fig.axes[0])
     plt.close(fig)
+
+
+def test_a_property_test_whose_draws_all_miss_the_check_fails() -> None:
+    # The guard itself: every draw turned away (as an accepted error would) must fail.
+    @must_reach("checked")
+    @settings(max_examples=5, deadline=None)
+    @given(x=st.floats(0.0, 1.0))
+    def never(x: float) -> None:
+        if x <= 1.0:
+            return
+        reached("checked")
+
+    with pytest.raises(AssertionError, match="no draw reached"):
+        never()

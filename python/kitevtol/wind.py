@@ -1,5 +1,5 @@
 """The wind: MIL-F-8785C shear (paper eq. 24), release altitude (paper IV.A.1, Fig. 9) and
-Dryden turbulence, all computed in the Rust engine (SPEC §4, reference/dryden.md).
+Dryden turbulence, all computed in the Rust engine (docs/wind.md).
 
 Heights are metres above ground, speeds m/s, times s. The W frame has x downwind, z up:
 the mean wind is ``(U(z), 0, 0)`` and the gusts are u along the mean wind, v crosswind,
@@ -9,7 +9,6 @@ what "airspeed" the Dryden time scale uses for a parked kite or a hovering drone
 
 from __future__ import annotations
 
-import dataclasses
 
 import numpy as np
 import numpy.typing as npt
@@ -40,7 +39,7 @@ def shear_speed(h: npt.ArrayLike, w20: float, config: SystemConfig | None = None
 def release_altitude(
     w20: npt.ArrayLike, v_required: float = 8.0, config: SystemConfig | None = None
 ) -> npt.NDArray[np.float64]:
-    """Release altitude h_r [m] where the log law predicts ``v_required`` [m/s] (SPEC §4).
+    """Release altitude h_r [m] where the log law predicts ``v_required`` [m/s] (paper IV.A.1).
 
     h_r(W20) = z0·exp(ln(20 ft/z0)·v_required/W20); above 1000 ft (304.8 m) this extrapolates
     the log law, as the paper's Fig. 9 does. z0 from ``config`` (default 0.15 ft).
@@ -64,7 +63,7 @@ def turbulence_series(
     at ``speed`` [m/s] through the frozen field, sampled every ``dt`` [s] for ``duration`` [s].
 
     Returns ``(t, u, v, w)``, floor(duration/dt) + 1 samples. The exact discretisation of
-    reference/dryden.md §3 makes variance, spectrum and autocorrelation right for any ``dt``.
+    docs/wind.md makes variance, spectrum and autocorrelation right for any ``dt``.
     The same ``seed`` gives the same bits on every run. ``speed = 0`` gives a frozen gust.
     """
     return _core.wind_turbulence_series(
@@ -79,7 +78,7 @@ class WindField:
     generated at construction (seeded, the same bits for any thread count) and queries are
     pure lookups.
 
-    Design (see the README section "Wind"): ``levels`` heights spaced geometrically between
+    Design (see docs/wind.md): ``levels`` heights spaced geometrically between
     ``level_min`` and ``level_max`` each carry independent unit-variance Dryden processes for
     u, v, w, stored over the frozen-field coordinate s = t − x/V_k (Taylor's hypothesis: the
     field is advected downwind at V_k). A query blends the two levels around z with the
@@ -130,39 +129,7 @@ class WindField:
         return bool(self._inner.covers(p.tolist(), scalar("t", t)))
 
 
+# The launch decision is an analysis (kitevtol.analysis); kept here under its old name.
+from .analysis import LaunchDecision, launch_decision  # noqa: E402
+
 __all__ = ["FOOT", "LaunchDecision", "WindField", "launch_decision", "min_w20", "release_altitude", "shear_speed", "turbulence_series"]
-
-
-@dataclasses.dataclass(frozen=True, slots=True)
-class LaunchDecision:
-    """The launch/landing decision for one measured W20 (paper section VI).
-
-    ``mode`` is ``"mast"`` (force-controlled winch, no drone), ``"drone"`` (assisted launch,
-    released at ``release_altitude``) or ``"none"``; ``release_altitude`` [m] and
-    ``wind_at_release`` [m/s] (NaN for ``"none"``); ``parking_elevation`` β* [rad] there;
-    ``path_angle`` γ_l [rad], never above β*; ``reel_out_speed`` the nominal launch reel speed
-    [m/s]; ``landing_reel_speed`` [m/s] (< 0; NaN where a landing is not predictable, W20 below
-    the mast threshold); ``reason`` in words.
-    """
-
-    mode: str
-    release_altitude: float
-    wind_at_release: float
-    parking_elevation: float
-    path_angle: float
-    reel_out_speed: float
-    landing_reel_speed: float
-    reason: str
-
-
-def launch_decision(w20: float, config: SystemConfig | None = None, pitch: float = 0.0) -> LaunchDecision:
-    """How to launch and land in a measured reference wind ``w20`` [m/s] (SPEC §2, §4).
-
-    1. W20 ≥ ``config.launch.w20_mast_min`` (8 m/s): launch from the mast; the kite parks at
-       h_r,min = ``launch.release_altitude_min`` (100 m).
-    2. Otherwise the drone releases at h_r = max(h_r(W20), h_r,min) (:func:`release_altitude`
-       with ``launch.v_required``), which must not exceed h_r,max = t_max·v_d·sin γ_l (171 m).
-    3. The shear-model wind at that altitude must allow a parking equilibrium at ``pitch`` [rad].
-    4. Landing reels in at :func:`kitevtol.analysis.landing_reel_speed` at that altitude.
-    """
-    return LaunchDecision(*_core.launch_decision(resolve(config).to_json(), scalar("w20", w20), scalar("pitch", pitch)))

@@ -26,7 +26,8 @@ pub struct PlantOptions {
     pub drone_drag_area: f64,
     /// Drag area C_D·A of the KCU [m²] (c_d = 0.3 on a 0.4 m disc, docs/model.md).
     pub kcu_drag_area: f64,
-    /// Bandwidth k_ω of the winch speed loop [1/s] (ω̇ = k_ω (ω_set − ω) within the limits).
+    /// Bandwidth k_ω of the drive's inner speed loop [1/s] (ω̇ = k_ω (ω_set − ω) within the
+    /// limits; only for the plant option `WinchInput::DriveSpeed`).
     pub winch_speed_gain: f64,
     /// Axial stiffness E·A of the bridle lines and kite springs [N] (docs/model.md:
     /// E = 5.5e10 Pa on a 2.5 mm line, 2.70e5 N); a spring of rest length l₀ has k = EA/l₀.
@@ -134,12 +135,18 @@ pub struct PlantParams {
     pub winch_max_torque: f64,
     /// Largest drum speed v_max/r_w [rad/s].
     pub winch_max_omega: f64,
-    /// Largest drum acceleration a_max/r_w [rad/s²] (speed loop only).
+    /// Largest drum acceleration a_max/r_w [rad/s²] (speed controllers only).
     pub winch_max_alpha: f64,
     /// Drone mass m_drone from the sizing (eq. 9-10) [kg].
     pub drone_mass: f64,
     /// Largest total thrust T_max = λ (m_drone + m_k + m_t) g [N].
     pub max_thrust: f64,
+    /// Usable battery energy E_B = P t_L [J] (eq. 9-10: the sized power for the flight time).
+    pub battery_energy: f64,
+    /// Rotor disc area A_p [m²] (eq. 9).
+    pub rotor_area: f64,
+    /// Electrical efficiency η_e of the drone's drive [-] (eq. 9).
+    pub drone_efficiency: f64,
     /// Options (link, ground, drag areas, speed-loop gain, aerodynamics switch).
     pub options: PlantOptions,
 }
@@ -189,8 +196,22 @@ impl PlantParams {
             winch_max_alpha: w.max_acceleration / w.drum_radius,
             drone_mass: sizing.drone_mass,
             max_thrust: sizing.max_thrust,
+            battery_energy: sizing.power * config.drone.flight_time,
+            rotor_area: config.drone.rotor_area,
+            drone_efficiency: config.drone.efficiency,
             options,
         })
+    }
+
+    /// Electrical power [W] the drone draws for the total thrust `thrust` [N] (eq. 9's
+    /// momentum theory, [`super::drone::electrical_power`]).
+    pub fn drone_power(&self, thrust: f64) -> f64 {
+        super::drone::electrical_power(
+            thrust,
+            self.air_density,
+            self.rotor_area,
+            self.drone_efficiency,
+        )
     }
 
     /// Rest length L = max(l_t, l_min)/n of one tether segment for tether length `l_t` [m].

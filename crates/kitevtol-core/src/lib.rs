@@ -10,6 +10,7 @@ pub mod error;
 pub mod frames;
 pub mod integrate;
 pub mod model;
+pub mod scenario;
 pub mod sim;
 pub mod wind;
 

@@ -11,4 +11,5 @@ fn pool(threads: usize) -> rayon::ThreadPool {
 mod equilibrium;
 mod integrators;
 mod plant;
+mod scenario;
 mod sim;

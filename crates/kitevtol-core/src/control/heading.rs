@@ -93,6 +93,13 @@ impl HeadingController {
         })
     }
 
+    /// Starts over from the measured heading `heading` [rad]: the reference there, the
+    /// integral empty.
+    pub fn restart(&mut self, heading: f64) {
+        self.reference = heading;
+        self.integral = 0.0;
+    }
+
     /// The parameters.
     pub fn params(&self) -> &HeadingParams {
         &self.params

@@ -1,0 +1,145 @@
+//! The launch from a mast (paper section V-B, Fig. 15-17; docs/scenarios.md): the kite held
+//! by its mast at elevation β_0 on a short tether is let go when its lift carries its weight
+//! (the mast's vertical support vanishes), climbs on a tether-force controlled reel-out
+//! (eq. 64) at the nominal speed v̄_ro until its top reaches the target altitude, then the
+//! winch holds the tether and the kite parks under heading control (Ψ_t,c = 0).
+
+use nalgebra::Vector3;
+
+use super::kite_control::KiteControl;
+use super::options::{Resolved, ScenarioOptions};
+use super::parking::ParkingMonitor;
+use super::phase::Phase;
+use super::runner::{Mission, Start};
+use super::series::Commands;
+use crate::config::SystemConfig;
+use crate::control::{
+    Controller, WinchForceController, WinchForceInput, WinchForceParams, WinchSpeedController,
+};
+use crate::error::Result;
+use crate::model::equilibrium::mast_state;
+use crate::model::{Plant, PlantInputs, PlantOutputs, WinchInput};
+use crate::wind::Wind;
+
+struct MastLaunch {
+    phase: Phase,
+    kite: KiteControl,
+    force: WinchForceController,
+    drum_radius: f64,
+    target_altitude: f64,
+    parking: ParkingMonitor,
+}
+
+/// The start of the mast launch in the plant's (mean) wind: the KCU at elevation β_0 at
+/// 99.5 % of the tether length from the winch (the tether nearly straight).
+pub(super) fn start<W: Wind>(
+    plant: &Plant<W>,
+    _config: &SystemConfig,
+    options: &ScenarioOptions,
+    r: &Resolved,
+) -> Result<Start> {
+    let (l0, beta) = (r.mast_tether_length, r.mast_elevation);
+    let kcu = Vector3::new(beta.cos(), 0.0, beta.sin()) * (0.995 * l0);
+    let (state, mast) = mast_state(plant, l0, &kcu)?;
+    let x0 = state.state;
+    let heading = plant.outputs(0.0, &x0).heading;
+    let drum = *plant.winch();
+    let mission = MastLaunch {
+        phase: Phase::OnMast,
+        kite: KiteControl::new(options, drum, heading)?,
+        force: WinchForceController::new(
+            WinchForceParams {
+                nominal_speed: r.reel_speed,
+                ..options.winch_force
+            },
+            WinchSpeedController::new(options.winch_speed, drum)?,
+        )?,
+        drum_radius: drum.radius,
+        target_altitude: r.release_altitude,
+        parking: ParkingMonitor::default(),
+    };
+    Ok(Start {
+        x0,
+        mast: Some(mast),
+        mission: Box::new(mission),
+        min_tether_length: 0.2,
+        path: None,
+        path_origin: Vector3::zeros(),
+        mast_attached: true,
+        link_attached: false,
+    })
+}
+
+impl Mission for MastLaunch {
+    fn phase(&self) -> Phase {
+        self.phase
+    }
+
+    fn control(
+        &mut self,
+        _t: f64,
+        dt: f64,
+        y: &PlantOutputs,
+        inputs: &mut PlantInputs,
+    ) -> Commands {
+        // Lift carries the weight when the mast no longer pushes the kite up.
+        if self.phase == Phase::OnMast && y.mast_force.z <= 0.0 {
+            self.phase = Phase::ReelOut;
+            inputs.mast_attached = false;
+            self.kite.restart_heading(y.heading);
+        }
+        if self.phase == Phase::ReelOut && y.kite_position.z >= self.target_altitude {
+            self.phase = Phase::Parking;
+        }
+        let (torque, v_set) = if self.phase == Phase::ReelOut {
+            let out = self.force.update(
+                dt,
+                &WinchForceInput {
+                    tension: y.tether_force,
+                    omega: y.reel_speed / self.drum_radius,
+                },
+            );
+            (out.torque, out.set_point)
+        } else {
+            (self.kite.reel(dt, 0.0, y), 0.0)
+        };
+        inputs.winch = WinchInput::Torque(torque);
+        let mut c = Commands {
+            reel_speed_set_point: v_set,
+            ..Commands::default()
+        };
+        if self.phase != Phase::OnMast {
+            let (u, reference) = self.kite.steer(dt, y);
+            inputs.kite.steering = u;
+            c.steering = u;
+            c.heading_reference = reference;
+        }
+        c
+    }
+
+    fn goal(&mut self, t: f64, y: &PlantOutputs) -> Option<String> {
+        (self.phase == Phase::Parking && self.parking.parked(t, y.elevation)).then(|| {
+            format!(
+                "the kite is parked at {:.1} m, elevation {:.1}°",
+                y.kite_position.z,
+                y.elevation.to_degrees()
+            )
+        })
+    }
+
+    fn overshoot_counts(&self) -> bool {
+        true
+    }
+
+    fn drone_may_touch_ground(&self) -> bool {
+        true
+    }
+
+    fn release(&self) -> Option<(f64, f64)> {
+        None
+    }
+
+    fn ends_at_min_length(&self) -> bool {
+        false
+    }
+}

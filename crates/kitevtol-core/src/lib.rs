@@ -11,6 +11,7 @@ pub mod frames;
 pub mod integrate;
 pub mod model;
 pub mod numerics;
+pub mod scenario;
 pub mod sim;
 pub mod wind;
 

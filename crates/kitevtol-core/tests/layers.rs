@@ -39,6 +39,8 @@ const LAYERS: &[(&str, usize)] = &[
     ("analysis", 5),
     // The simulator: model, integrate and control together.
     ("sim", 6),
+    // Launch and landing scenarios: phases, events and verdicts on the simulator's parts.
+    ("scenario", 7),
 ];
 
 /// One source file: its path relative to `src/`, its top-level module, and its code with

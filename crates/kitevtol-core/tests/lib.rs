@@ -12,4 +12,5 @@ mod equilibrium;
 mod integrators;
 mod layers;
 mod plant;
+mod scenario;
 mod sim;

@@ -1,0 +1,90 @@
+//! One scenario run in a release build, for measurements and the validation tables:
+//!
+//! `target/release/examples/scenario_once NAME [OPTIONS_JSON]`
+//!
+//! with NAME = assisted-launch | mast-launch | landing and OPTIONS_JSON the scenario options
+//! as JSON (e.g. `'{"w20": 7, "reel_speed": 2, "seed": 3}'`). Prints one JSON line: the
+//! verdict, the phases, the metrics, the integrator counters, wall time and real-time factor,
+//! and `stats`: mean and standard deviation of the pitch and the reel speed over the winch's
+//! force-controlled phase (reel-in or reel-out; absent in the assisted launch) and of the
+//! heading over the whole run (radians, m/s).
+
+use kitevtol_core::SystemConfig;
+use kitevtol_core::scenario::{Phase, Scenario, ScenarioOptions, run_scenario};
+
+/// Mean and standard deviation of `x`, `null` when empty.
+fn mean_std(x: &[f64]) -> String {
+    if x.is_empty() {
+        return "null".into();
+    }
+    let n = x.len() as f64;
+    let mean = x.iter().sum::<f64>() / n;
+    let var = x.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n;
+    format!("[{mean}, {}]", var.sqrt())
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let name = args.first().map_or("assisted-launch", String::as_str);
+    let json = args.get(1).map_or("{}", String::as_str);
+    let outcome = Scenario::from_name(name).and_then(|scenario| {
+        let options = ScenarioOptions::from_json_str(scenario, json)?;
+        run_scenario(&SystemConfig::default(), scenario, &options)
+    });
+    let r = match outcome {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("{e}");
+            std::process::exit(2);
+        }
+    };
+    let metrics: Vec<String> = r
+        .metrics
+        .named()
+        .iter()
+        .map(|(k, v)| match v {
+            Some(v) => format!("\"{k}\": {v}"),
+            None => format!("\"{k}\": null"),
+        })
+        .collect();
+    let phases: Vec<String> = r
+        .phases
+        .iter()
+        .map(|(p, t)| format!("[\"{}\", {t}]", p.name()))
+        .collect();
+    // Samples of the force-controlled phase (reel-in or reel-out), by index into r.phases.
+    let winch_phase = r
+        .phases
+        .iter()
+        .position(|(p, _)| matches!(p, Phase::ReelIn | Phase::ReelOut));
+    let pick = |x: &[f64]| -> Vec<f64> {
+        let in_phase = |k: &usize| Some(r.series.phase[*k] as usize) == winch_phase;
+        (0..x.len()).filter(in_phase).map(|k| x[k]).collect()
+    };
+    let stats = format!(
+        "{{\"pitch\": {}, \"reel_speed\": {}, \"heading\": {}}}",
+        mean_std(&pick(&r.series.pitch)),
+        mean_std(&pick(&r.series.reel_speed)),
+        mean_std(&r.series.heading)
+    );
+    let s = r.stats;
+    println!(
+        "{{\"scenario\": \"{}\", \"options\": {json}, \"success\": {}, \"reason\": \"{}\", \
+         \"t\": {}, \"message\": \"{}\", \"phases\": [{}], \"metrics\": {{{}}}, \
+         \"steps\": {}, \"rhs_calls\": {}, \"factorizations\": {}, \"wall_time\": {}, \
+         \"real_time_factor\": {}, \"stats\": {}}}",
+        r.scenario.name(),
+        r.verdict.success(),
+        r.verdict.reason(),
+        r.verdict.t,
+        r.verdict.message.replace('"', "'"),
+        phases.join(", "),
+        metrics.join(", "),
+        s.accepted,
+        s.rhs_calls,
+        s.factorizations,
+        r.wall_time,
+        r.real_time_factor,
+        stats
+    );
+}

@@ -1,13 +1,15 @@
 //! One scenario run in a release build, for measurements and the validation tables:
 //!
-//! `target/release/examples/scenario_once NAME [OPTIONS_JSON]`
+//! `target/release/examples/scenario_once NAME [OPTIONS_JSON [SERIES_CSV]]`
 //!
 //! with NAME = assisted-launch | mast-launch | landing and OPTIONS_JSON the scenario options
-//! as JSON (e.g. `'{"w20": 7, "reel_speed": 2, "seed": 3}'`). Prints one JSON line: the
-//! verdict, the phases, the metrics, the integrator counters, wall time and real-time factor,
-//! and `stats`: mean and standard deviation of the pitch and the reel speed over the winch's
-//! force-controlled phase (reel-in or reel-out; absent in the assisted launch) and of the
-//! heading over the whole run (radians, m/s).
+//! as JSON (e.g. `'{"w20": 7, "reel_speed": 2, "seed": 3}'`); SERIES_CSV, if given, is
+//! written with the scalar series, the altitudes of kite top and drone and the drone's total
+//! thrust, one row per output sample.
+//! Prints one JSON line: the verdict, the phases, the metrics, the integrator counters, wall
+//! time and real-time factor, and `stats`: mean and standard deviation of the pitch, the reel
+//! speed and the elevation over the winch's force-controlled phase (reel-in or reel-out;
+//! `null` in the assisted launch) and of the heading over the whole run (radians, m/s).
 
 use kitevtol_core::SystemConfig;
 use kitevtol_core::scenario::{Phase, Scenario, ScenarioOptions, run_scenario};
@@ -38,6 +40,27 @@ fn main() {
             std::process::exit(2);
         }
     };
+    if let Some(path) = args.get(2) {
+        let columns = r.series.scalars();
+        let names: Vec<&str> = columns.iter().map(|(k, _)| *k).collect();
+        let mut csv = names.join(",") + ",kite_z,drone_z,thrust\n";
+        let (kite, drone, thrust) = (
+            &r.series.kite_position,
+            &r.series.drone_position,
+            &r.series.thrust,
+        );
+        for k in 0..r.series.len() {
+            let row: Vec<String> = columns.iter().map(|(_, x)| x[k].to_string()).collect();
+            let f = &thrust[3 * k..3 * k + 3];
+            let f = (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt();
+            let (kz, dz) = (kite[3 * k + 2], drone[3 * k + 2]);
+            csv += &format!("{},{kz},{dz},{f}\n", row.join(","));
+        }
+        if let Err(e) = std::fs::write(path, csv) {
+            eprintln!("{path}: {e}");
+            std::process::exit(2);
+        }
+    }
     let metrics: Vec<String> = r
         .metrics
         .named()
@@ -62,9 +85,10 @@ fn main() {
         (0..x.len()).filter(in_phase).map(|k| x[k]).collect()
     };
     let stats = format!(
-        "{{\"pitch\": {}, \"reel_speed\": {}, \"heading\": {}}}",
+        "{{\"pitch\": {}, \"reel_speed\": {}, \"elevation\": {}, \"heading\": {}}}",
         mean_std(&pick(&r.series.pitch)),
         mean_std(&pick(&r.series.reel_speed)),
+        mean_std(&pick(&r.series.elevation)),
         mean_std(&r.series.heading)
     );
     let s = r.stats;
@@ -72,7 +96,7 @@ fn main() {
         "{{\"scenario\": \"{}\", \"options\": {json}, \"success\": {}, \"reason\": \"{}\", \
          \"t\": {}, \"message\": \"{}\", \"phases\": [{}], \"metrics\": {{{}}}, \
          \"steps\": {}, \"rhs_calls\": {}, \"factorizations\": {}, \"wall_time\": {}, \
-         \"real_time_factor\": {}, \"stats\": {}}}",
+         \"real_time_factor\": {}, \"max_thrust\": {}, \"stats\": {}}}",
         r.scenario.name(),
         r.verdict.success(),
         r.verdict.reason(),
@@ -85,6 +109,7 @@ fn main() {
         s.factorizations,
         r.wall_time,
         r.real_time_factor,
+        r.max_thrust,
         stats
     );
 }

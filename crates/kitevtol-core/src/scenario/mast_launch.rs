@@ -1,6 +1,8 @@
 //! The launch from a mast (paper section V-B, Fig. 15-17; docs/scenarios.md): the kite held
 //! by its mast at elevation β_0 on a short tether is let go when its lift carries its weight
-//! (the mast's vertical support vanishes), climbs on a tether-force controlled reel-out
+//! (the mast's vertical support vanishes, checked from `SETTLE` on: the start puts the kite
+//! exactly on the mast's anchors, where the mast pushes nothing until the kite has settled
+//! into it), climbs on a tether-force controlled reel-out
 //! (eq. 64) at the nominal speed v̄_ro until its top reaches the target altitude, then the
 //! winch holds the tether and the kite parks under heading control (Ψ_t,c = 0).
 
@@ -20,6 +22,10 @@ use crate::error::Result;
 use crate::model::equilibrium::mast_state;
 use crate::model::{Plant, PlantInputs, PlantOutputs, WinchInput};
 use crate::wind::Wind;
+
+/// Time the kite settles into its mast before the release check [s] (choice: 1 s, eight
+/// periods of the 16 Hz mast support, which is critically damped).
+const SETTLE: f64 = 1.0;
 
 struct MastLaunch {
     phase: Phase,
@@ -75,15 +81,9 @@ impl Mission for MastLaunch {
         self.phase
     }
 
-    fn control(
-        &mut self,
-        _t: f64,
-        dt: f64,
-        y: &PlantOutputs,
-        inputs: &mut PlantInputs,
-    ) -> Commands {
+    fn control(&mut self, t: f64, dt: f64, y: &PlantOutputs, inputs: &mut PlantInputs) -> Commands {
         // Lift carries the weight when the mast no longer pushes the kite up.
-        if self.phase == Phase::OnMast && y.mast_force.z <= 0.0 {
+        if self.phase == Phase::OnMast && t >= SETTLE && y.mast_force.z <= 0.0 {
             self.phase = Phase::ReelOut;
             inputs.mast_attached = false;
             self.kite.restart_heading(y.heading);

@@ -133,9 +133,16 @@ pub fn run_scenario_observed(
     let params = PlantParams::new(&cfg, segments, PlantOptions::default())?;
     let mean_plant = Plant::new(params.clone(), &mean_wind);
     let start = match scenario {
-        Scenario::Landing => landing::start(&mean_plant, &cfg, options, &r)?,
-        Scenario::MastLaunch => mast_launch::start(&mean_plant, &cfg, options, &r)?,
-        Scenario::AssistedLaunch => assisted_launch::start(&mean_plant, &cfg, options, &r)?,
+        Scenario::Landing => landing::start(&mean_plant, &cfg, options, &r),
+        Scenario::MastLaunch => mast_launch::start(&mean_plant, &cfg, options, &r),
+        Scenario::AssistedLaunch => assisted_launch::start(&mean_plant, &cfg, options, &r),
+    };
+    let start = match start {
+        Ok(start) => start,
+        Err(Error::NoSolution(why)) if scenario == Scenario::Landing => {
+            return Ok(hopeless(scenario, r, &mean_plant, why));
+        }
+        Err(other) => return Err(other),
     };
     let Start {
         x0,
@@ -298,6 +305,37 @@ pub fn run_scenario_observed(
         wall_time,
         real_time_factor: t_end / wall_time.max(1e-12),
     })
+}
+
+/// The result of a scenario whose start does not exist (no parked kite in this wind): a
+/// failure verdict at t = 0 with no samples.
+fn hopeless(
+    scenario: Scenario,
+    parameters: Resolved,
+    plant: &Plant<&WindField>,
+    why: String,
+) -> ScenarioResult {
+    let lay = plant.layout();
+    ScenarioResult {
+        scenario,
+        parameters,
+        verdict: Verdict {
+            failure: Some(Failure::NoParkingEquilibrium),
+            t: 0.0,
+            message: format!("the scenario cannot start: {why}"),
+        },
+        metrics: Metrics::new(plant.params.battery_energy),
+        phases: Vec::new(),
+        series: Series::default(),
+        point_names: lay.names(),
+        segments: lay.segments,
+        path: None,
+        path_origin: Vector3::zeros(),
+        max_thrust: plant.params.max_thrust,
+        stats: Stats::default(),
+        wall_time: 0.0,
+        real_time_factor: 0.0,
+    }
 }
 
 /// The verdict of an integrator failure at `t`.

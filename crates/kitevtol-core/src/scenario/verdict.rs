@@ -22,6 +22,9 @@ pub enum Failure {
     BatteryEmpty,
     /// The tether was reeled out to the drum's capacity.
     DrumFull,
+    /// The scenario's start needs a parked kite and the wind has no parking equilibrium
+    /// there (eq. 1-4 for the four-point kite): a hopeless case, ended at t = 0.
+    NoParkingEquilibrium,
     /// The time limit passed before the scenario's goal (parked, landed) was reached.
     TimeLimit,
     /// The integrator failed (step size underflow, a non-finite state).
@@ -39,6 +42,7 @@ impl Failure {
             Failure::LinkForceLimit => "link_force_limit",
             Failure::BatteryEmpty => "battery_empty",
             Failure::DrumFull => "drum_full",
+            Failure::NoParkingEquilibrium => "no_parking_equilibrium",
             Failure::TimeLimit => "time_limit",
             Failure::IntegratorFailed => "integrator_failed",
         }

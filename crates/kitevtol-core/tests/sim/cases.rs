@@ -510,6 +510,14 @@ fn hovering_drone_stops_when_its_battery_is_empty() {
     // Independent of the run's bookkeeping: E_B / P(mean recorded thrust).
     let thrust = mean(&r.record.thrust);
     let t_pred = p.battery_energy / p.drone_power(thrust);
-    assert!((r.outcome.t - t_pred).abs() < 2.0, "{} vs {t_pred}", r.outcome.t);
-    assert!(r.outcome.t > 237.0 && r.outcome.t < 300.0, "{}", r.outcome.t);
+    assert!(
+        (r.outcome.t - t_pred).abs() < 2.0,
+        "{} vs {t_pred}",
+        r.outcome.t
+    );
+    assert!(
+        r.outcome.t > 237.0 && r.outcome.t < 300.0,
+        "{}",
+        r.outcome.t
+    );
 }

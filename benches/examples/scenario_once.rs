@@ -9,7 +9,8 @@
 //! Prints one JSON line: the verdict, the phases, the metrics, the integrator counters, wall
 //! time and real-time factor, and `stats`: mean and standard deviation of the pitch, the reel
 //! speed and the elevation over the winch's force-controlled phase (reel-in or reel-out;
-//! `null` in the assisted launch) and of the heading over the whole run (radians, m/s).
+//! `null` in the assisted launch), of the heading over the whole run, and the largest elevation
+//! of the kite top in the x_W z_W plane (radians, m/s).
 
 use kitevtol_core::SystemConfig;
 use kitevtol_core::scenario::{Phase, Scenario, ScenarioOptions, run_scenario};
@@ -61,13 +62,14 @@ fn main() {
             std::process::exit(2);
         }
     }
+    // A metric that is not finite (the clearance of a run that never started) prints as null.
     let metrics: Vec<String> = r
         .metrics
         .named()
         .iter()
         .map(|(k, v)| match v {
-            Some(v) => format!("\"{k}\": {v}"),
-            None => format!("\"{k}\": null"),
+            Some(v) if v.is_finite() => format!("\"{k}\": {v}"),
+            _ => format!("\"{k}\": null"),
         })
         .collect();
     let phases: Vec<String> = r
@@ -84,12 +86,24 @@ fn main() {
         let in_phase = |k: &usize| Some(r.series.phase[*k] as usize) == winch_phase;
         (0..x.len()).filter(in_phase).map(|k| x[k]).collect()
     };
+    // The elevation in the x_W z_W plane, atan2(z, x) of B: past 90° the kite is upwind of
+    // the winch (the paper's β > 90°, Fig. 21); the elevation of the outputs stops at 90°.
+    let kite = &r.series.kite_position;
+    let plane_elevation = (0..r.series.len())
+        .map(|k| kite[3 * k + 2].atan2(kite[3 * k]))
+        .fold(f64::NEG_INFINITY, f64::max);
     let stats = format!(
-        "{{\"pitch\": {}, \"reel_speed\": {}, \"elevation\": {}, \"heading\": {}}}",
+        "{{\"pitch\": {}, \"reel_speed\": {}, \"elevation\": {}, \"heading\": {}, \
+         \"max_plane_elevation\": {}}}",
         mean_std(&pick(&r.series.pitch)),
         mean_std(&pick(&r.series.reel_speed)),
         mean_std(&pick(&r.series.elevation)),
-        mean_std(&r.series.heading)
+        mean_std(&r.series.heading),
+        if plane_elevation.is_finite() {
+            plane_elevation.to_string()
+        } else {
+            "null".into()
+        }
     );
     let s = r.stats;
     println!(

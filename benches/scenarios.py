@@ -113,7 +113,7 @@ def plan(seeds: int, quick: bool) -> list[tuple[str, str, dict, bool]]:
     return runs
 
 
-def run_all(seeds: int, quick: bool, jobs: int) -> dict:
+def run_all(seeds: int, quick: bool, jobs: int, where: dict) -> dict:
     runs = plan(seeds, quick)
     # The long runs first so that the short ones fill the other process.
     order = sorted(range(len(runs)), key=lambda i: runs[i][1] != "assisted-launch")
@@ -133,7 +133,7 @@ def run_all(seeds: int, quick: bool, jobs: int) -> dict:
     for name in names:
         rtf.append(dict(run_one(name, {}), group="rtf"))
         print(f"  {name} (default, alone): rtf {rtf[-1].get('real_time_factor')}", file=sys.stderr, flush=True)
-    return {"machine": machine(), "quick": quick, "seeds": seeds, "runs": results + rtf}
+    return {"machine": where, "quick": quick, "seeds": seeds, "runs": results + rtf}
 
 
 def machine() -> dict:
@@ -192,6 +192,10 @@ def metric(rs: list[dict], key: str) -> list[float]:
 
 def stat(rs: list[dict], key: str, which: int = 0) -> list[float]:
     return [r["stats"][key][which] for r in rs if r.get("stats", {}).get(key) is not None]
+
+
+def stat_value(rs: list[dict], key: str) -> list[float]:
+    return [r["stats"][key] for r in rs if r.get("stats", {}).get(key) is not None]
 
 
 def select(runs: list[dict], group: str, **match) -> list[dict]:
@@ -289,7 +293,7 @@ def claims(data: dict) -> list[tuple[str, str, str, str]]:
                      f"{spread(metric(rs, 'peak_tether_force'), 0)}", "reported"))
     for v in (-0.5, -1, -2, -3):
         rs = select(runs, "landing8", reel_speed=v)
-        beta = [r["stats"]["max_plane_elevation"] / DEG for r in rs if r.get("stats")]
+        beta = [r["stats"]["max_plane_elevation"] / DEG for r in rs if r.get("stats", {}).get("max_plane_elevation") is not None]
         if v == -3:
             paper, good = "β > 90°, an overshoot (Fig. 21)", bool(beta) and min(beta) > 90
         elif v == -2:
@@ -321,7 +325,7 @@ def sweep_rows(data: dict) -> tuple[list[str], list[list[str]]]:
         option = ", ".join(f"{k} = {v}" for k, v in o.items() if k != "w20")
         body.append([name, str(o.get("w20")), option or "–", verdicts(rs), spread(metric(rs, "duration")),
                      spread(metric(rs, "max_elevation"), 1, 1 / DEG),
-                     spread([r["stats"]["max_plane_elevation"] for r in rs if r.get("stats")], 1, 1 / DEG),
+                     spread(stat_value(rs, "max_plane_elevation"), 1, 1 / DEG),
                      spread(metric(rs, "min_clearance"), 2),
                      spread(metric(rs, "peak_tether_force"), 0), spread(stat(rs, "elevation"), 1, 1 / DEG),
                      f"{spread(stat(rs, 'reel_speed'), 2)}; {spread(stat(rs, 'reel_speed', 1), 2)}",
@@ -388,9 +392,10 @@ def main() -> int:
     if args.load:
         data = json.loads(args.load.read_text())
     else:
+        where = machine()  # the tree that is built and run
         if not args.no_build:
             build()
-        data = run_all(args.seeds, args.quick, max(1, args.jobs))
+        data = run_all(args.seeds, args.quick, max(1, args.jobs), where)
         if args.save:
             args.save.write_text(json.dumps(data, indent=1) + "\n")
     print(report(data, args.markdown), end="")

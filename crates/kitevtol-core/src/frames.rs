@@ -1,4 +1,4 @@
-//! Frames and rotations of the paper (SPEC §1, eq. 45-50): the wind frame W (x downwind,
+//! Frames and rotations of the paper (docs/model.md, eq. 45-50): the wind frame W (x downwind,
 //! z up, origin at the winch), the tangential-plane frame T at the kite, and the kite body
 //! frame B built from the particle positions.
 
@@ -38,7 +38,7 @@ pub fn m_wo(direction: f64) -> Matrix3<f64> {
 /// Unit vectors of the kite body frame B in W (eq. 46-47) from the top particle `top` and the
 /// side particles `left` (p2) and `right` (p3): p0 = ½(p2 + p3), e_z = n̂(p0 − p1) (towards
 /// the KCU), e_y = n̂(p3 − p2), e_x = n̂(e_y × e_z) (along the chord, towards the nose).
-/// With the particle names of reference/kps4.md: top = B, left = D, right = C.
+/// With the particle names of docs/model.md: top = B, left = D, right = C.
 pub fn body_axes(
     top: &Vector3<f64>,
     left: &Vector3<f64>,
@@ -106,7 +106,7 @@ mod tests {
 
     #[test]
     fn body_axes_of_the_reference_geometry() {
-        // reference/kps4.md §1: B = (0,0,7.13), C = (0,2.885,4.9), D = (0,−2.885,4.9).
+        // docs/model.md: B = (0,0,7.13), C = (0,2.885,4.9), D = (0,−2.885,4.9).
         let b = Vector3::new(0.0, 0.0, 7.13);
         let c = Vector3::new(0.0, 2.885, 4.9);
         let d = Vector3::new(0.0, -2.885, 4.9);

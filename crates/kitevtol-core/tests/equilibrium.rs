@@ -1,4 +1,4 @@
-//! Steady-state equilibria (SPEC §2): residuals, root counts against an independent dense scan,
+//! Steady-state equilibria (docs/analysis.md): residuals, root counts against an independent dense scan,
 //! maps against scalar calls, the paper's point values, minimum wind speeds, input errors.
 
 use kitevtol_core::analysis::{
@@ -11,7 +11,7 @@ fn kite() -> PointKite {
     PointKite::new(&SystemConfig::default()).unwrap()
 }
 
-/// The balance at elevation β written directly from the vectors of SPEC §2, independently of
+/// The balance at elevation β written directly from the vectors of docs/analysis.md, independently of
 /// the solver's α parametrisation: v_a = (v_w, 0, 0) − v_ro e_r, λ_a = atan2(−v_a,z, v_a,x),
 /// α = π/2 − λ_a − β + Θ_t, F = L + D + W. Returns (R / F_ref, α, T).
 fn direct(k: &PointKite, v_w: f64, v_ro: f64, pitch: f64, beta: f64) -> (f64, f64, f64) {
@@ -128,7 +128,7 @@ fn paper_point_values_within_a_degree() {
         assert_eq!(e.len(), 1, "{v_w} {v_ro} {pitch_deg}: {e:?}");
         e[0].elevation.to_degrees()
     };
-    // SPEC §2, paper section II: quoted elevations. The paper reads them off its figures, to
+    // docs/analysis.md, paper section II: quoted elevations. The paper reads them off its figures, to
     // about a degree; we get (drag factor 1.0) 72.4°, 67.0°, 75.6°, 77.0°, 89.2°.
     for (v_w, v_ro, pitch, paper) in [
         (8.0, 0.0, 0.0, 72.0),
@@ -149,7 +149,7 @@ fn paper_point_values_within_a_degree() {
 #[test]
 fn minimum_wind_is_a_tangency() {
     let k = kite();
-    // Ours vs paper (SPEC §2): 6.377 vs ≈7.9 m/s (Θ_t = 0), 5.707 vs 6.2 (−7.5°), 5.194 vs
+    // Ours vs paper (docs/analysis.md): 6.377 vs ≈7.9 m/s (Θ_t = 0), 5.707 vs 6.2 (−7.5°), 5.194 vs
     // ≈5.4 (−20°): with α allowed up to 30° equilibria exist below the paper's limits; an
     // independent SciPy scan (tests/test_analysis.py) gives the same values.
     for (pitch_deg, v_ro, expected) in [
@@ -276,7 +276,7 @@ fn bad_inputs_name_the_argument() {
 
 #[test]
 fn drag_factor_default_is_the_published_tables() {
-    // The paper uses "the same values as in [11]": the published tables (reference/kps4.md
+    // The paper uses "the same values as in [11]": the published tables (docs/model.md
     // §2), i.e. drag factor 1.0. KiteModels.jl's code multiplies C_D by 0.93; with that the
     // quoted elevations rise by 0.6-0.9° and stay within about a degree of the paper too, so
     // the paper's numbers cannot decide between them and the published tables are kept.

@@ -46,7 +46,7 @@ pub fn wind_shear_speed<'py>(
     Ok(out.into_pyarray(py))
 }
 
-/// Release altitude h_r [m] for each W20 in `w20` [m/s] (paper IV.A.1, SPEC §4).
+/// Release altitude h_r [m] for each W20 in `w20` [m/s] (paper IV.A.1, docs/wind.md).
 #[pyfunction]
 pub fn wind_release_altitude<'py>(
     py: Python<'py>,
@@ -61,7 +61,7 @@ pub fn wind_release_altitude<'py>(
     Ok(out.into_pyarray(py))
 }
 
-/// Smallest W20 [m/s] whose release altitude stays below each `h_max` [m] (SPEC §4).
+/// Smallest W20 [m/s] whose release altitude stays below each `h_max` [m] (docs/wind.md).
 #[pyfunction]
 pub fn wind_min_w20<'py>(
     py: Python<'py>,

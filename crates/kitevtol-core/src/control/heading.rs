@@ -1,7 +1,7 @@
-//! The kite heading controller of the paper (eq. 45-60, SPEC §6): it tracks a commanded
+//! The kite heading controller of the paper (eq. 45-60, docs/control.md): it tracks a commanded
 //! tangential heading Ψ_t,c (0 = kite pointing to the zenith) with the steering input u_s.
 //!
-//! Turn-rate model (Jehle and Schmehl 2014, reference/kps4.md §5): Ψ̇_t cos Θ_t ≈ c1 v_a u_s
+//! Turn-rate model (Jehle and Schmehl 2014, docs/model.md): Ψ̇_t cos Θ_t ≈ c1 v_a u_s
 //! (+ a gravity term treated as a disturbance), so the dynamic inversion
 //!
 //! * reference filter Ψ̇_t,r = (Ψ_t,c − Ψ_t,r)/τ_Ψ (state Ψ_t,r),

@@ -3,7 +3,9 @@
 //! ∫ (xᵀ Q x + uᵀ R u) dt for ẋ = A x + B u, with X the stabilising solution of the
 //! continuous-time algebraic Riccati equation
 //!
-//!     Aᵀ X + X A − X B R⁻¹ Bᵀ X + Q = 0.
+//! ```text
+//! Aᵀ X + X A − X B R⁻¹ Bᵀ X + Q = 0.
+//! ```
 //!
 //! Method: the stable invariant subspace of the Hamiltonian H = [[A, −G], [−Q, −Aᵀ]],
 //! G = B R⁻¹ Bᵀ, from its matrix sign function (Newton's iteration Z ← (cZ + (cZ)⁻¹)/2 with

@@ -2,7 +2,9 @@
 //! steered towards a target that runs a look-ahead distance Δ ahead of its projection onto
 //! the active segment, with the commanded velocity (eq. 38)
 //!
-//!     v_c = v_d (p_V − p_D)/‖p_V − p_D‖.
+//! ```text
+//! v_c = v_d (p_V − p_D)/‖p_V − p_D‖.
+//! ```
 //!
 //! * Line (w−, w+) (eq. 31-34): s* = w+ − w−, the projection s_D = (p_D − w−)ᵀ s*/‖s*‖ and the
 //!   target p_V = w− + (s_D + Δ) s*/‖s*‖. The paper writes ‖p_D,⊥‖ for s_D, the same for a

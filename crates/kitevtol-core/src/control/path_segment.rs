@@ -3,7 +3,9 @@
 //!
 //! An arc is the start point turned about the centre by the rotation of eq. 37,
 //!
-//!     R_y(φ) = [[cos φ, 0, sin φ], [0, 1, 0], [−sin φ, 0, cos φ]],
+//! ```text
+//! R_y(φ) = [[cos φ, 0, sin φ], [0, 1, 0], [−sin φ, 0, cos φ]],
+//! ```
 //!
 //! the right-handed rotation by φ about y_W. Seen with x_W to the right and z_W up, φ > 0
 //! turns clockwise (from x_W towards −z_W) and φ < 0 counter-clockwise. `turn` is the signed

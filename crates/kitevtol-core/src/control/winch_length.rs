@@ -1,13 +1,17 @@
 //! Tether-length control of the winch during the assisted launch (paper eq. 61-63,
 //! docs/control.md): an LQR with integral (servo) action on the drum model
 //!
-//!     d/dt (θ_w, ω_w, ∫e_θ) = A x + B M_c,  A = [[0, 1, 0], [0, −ν_w/J_w, 0], [−1, 0, 0]],
-//!     B = (0, 1/J_w, 0),  e_θ = θ_w,c − θ_w          (eq. 61)
+//! ```text
+//! d/dt (θ_w, ω_w, ∫e_θ) = A x + B M_c,  A = [[0, 1, 0], [0, −ν_w/J_w, 0], [−1, 0, 0]],
+//! B = (0, 1/J_w, 0),  e_θ = θ_w,c − θ_w          (eq. 61)
+//! ```
 //!
 //! with the gains K = (k_θ, k_ω, −k_i) from the Riccati solve of [`super::lqr`] (no numbers
 //! hard-coded). The law is eq. 62 written on the errors to the set-point,
 //!
-//!     M_c = −k_θ (θ_w − θ̄_c) − k_ω (ω_w − ω̄_c) + k_i ∫(θ̄_c − θ_w) dt + ν_w ω̄_c + J_w ᾱ_c − r_w F_t,
+//! ```text
+//! M_c = −k_θ (θ_w − θ̄_c) − k_ω (ω_w − ω̄_c) + k_i ∫(θ̄_c − θ_w) dt + ν_w ω̄_c + J_w ᾱ_c − r_w F_t,
+//! ```
 //!
 //! which for a constant set-point is eq. 62 up to the integral's
 //! starting value. The set-point's rate ω̄_c, with its friction ν_w ω̄_c, and its acceleration

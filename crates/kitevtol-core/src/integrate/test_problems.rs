@@ -173,7 +173,7 @@ impl OdeSystem for SpringChain {
 }
 
 /// A nonlinear 3-D tether like the plant's: anchor at the origin, `n` particles joined by
-/// tension-only spring-dampers (k = c_spring/L₀, c = damping/L₀, kps4.md §1), a kite mass at
+/// tension-only spring-dampers (k = c_spring/L₀, c = damping/L₀, docs/model.md), a kite mass at
 /// the top pulled by a linear drag towards the wind and a constant lift, all under gravity.
 /// State: positions then velocities of particles 1..n (the last is the kite), 6n numbers.
 #[derive(Debug, Clone, Copy)]

@@ -1,4 +1,4 @@
-//! The four-point kite with its KCU (reference/kps4.md §1-2; Fechner et al. 2015): geometry,
+//! The four-point kite with its KCU (docs/model.md; Fechner et al. 2015): geometry,
 //! particle masses, the nine bridle/kite springs and the aerodynamic forces of the top and
 //! side plates.
 //!
@@ -27,7 +27,7 @@ pub struct Spring {
 /// z_B from the kite towards the KCU) and their masses.
 #[derive(Debug, Clone, PartialEq)]
 pub struct KiteGeometry {
-    /// Positions of A, B, C, D relative to the KCU, in body axes [m] (reference/kps4.md §1):
+    /// Positions of A, B, C, D relative to the KCU, in body axes [m] (docs/model.md):
     /// B = −(h_k + h_b) z, A = −h_b z + m_k w x, C/D = −h_b z ± (w/2) y.
     pub body_offsets: [Vector3<f64>; 4],
     /// Masses of A, B, C, D [kg]: m_A = r_n m, m_B = r_t (1 − r_n) m,
@@ -35,7 +35,7 @@ pub struct KiteGeometry {
     pub masses: [f64; 4],
 }
 
-/// The nine springs of reference/kps4.md §1 (local indices).
+/// The nine springs of docs/model.md (local indices).
 ///
 /// All nine are two-sided (choice): the three bridle elements KCU–A, KCU–C, KCU–D stand for a
 /// bridle whose front and rear lines together hold the kite's pitch either way (the model has
@@ -146,7 +146,7 @@ fn unit_or_zero(v: Vector3<f64>) -> Vector3<f64> {
     if n > 1e-12 { v / n } else { Vector3::zeros() }
 }
 
-/// Plate aerodynamics of reference/kps4.md §2 with **signed** angles of attack (our choice; the
+/// Plate aerodynamics of docs/model.md with **signed** angles of attack (our choice; the
 /// published code uses an unsigned acos). With body axes (x, y, z) and the apparent wind
 /// v_a = v_w − v at each plate:
 /// - top (at B): α_B = atan2(−v_a·z, −v_a·x) + α_0 − α_dp; lift ½ρ‖v_a,xz‖² A C_L n̂(v_a × y),
@@ -238,7 +238,7 @@ mod tests {
     fn reference_geometry_masses_and_rest_lengths() {
         let kc = SystemConfig::default().kite;
         let g = KiteGeometry::new(&kc);
-        // reference/kps4.md §1 with m = 6.2 kg: 2.914, 1.3144, 0.9858 kg; we use 6.21 kg.
+        // docs/model.md with m = 6.2 kg: 2.914, 1.3144, 0.9858 kg; we use 6.21 kg.
         let m = 6.21 / 6.2;
         for (got, want) in g.masses.iter().zip([2.914, 1.3144, 0.9858, 0.9858]) {
             assert!((got - want * m).abs() < 1e-4, "{got}");

@@ -3,7 +3,7 @@
 //! F_t = μ(e) (k (e − l_s) + d t_KDᵀ (v_D − v_K)) t_KD on the kite (towards the drone),
 //! e = ‖p_D − p_K‖, t_KD = (p_D − p_K)/e, and the opposite force on the drone.
 //!
-//! Our reading of the smoothed Heaviside (SPEC §5 discusses the extraction): the printed
+//! Our reading of the smoothed Heaviside (docs/model.md discusses the extraction): the printed
 //! μ(e) = min(max(e/Δ + 1, 0), 1) would ramp over e ∈ [l_s − Δ, l_s] where k (e − l_s) < 0,
 //! i.e. the line would push. We use μ = min(max((e − l_s)/Δ, 0), 1), zero when slack and one
 //! beyond l_s + Δ, and floor the result at zero so that damping cannot push either. The force

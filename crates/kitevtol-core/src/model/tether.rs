@@ -1,6 +1,6 @@
-//! Spring-dampers and tether drag (paper eq. 21; reference/kps4.md §3).
+//! Spring-dampers and tether drag (paper eq. 21; docs/model.md).
 //!
-//! Our choices against the published code (reference/kps4.md §10): the tether is
+//! Our choices against the published code (docs/model.md): the tether is
 //! **tension-only** — a rope cannot push, so a slack segment carries no force at all (the
 //! published code keeps 10 % stiffness in compression); the tension k ε + c ε̇ is floored at
 //! zero so that damping never pushes either. The force is continuous when a segment goes

@@ -39,8 +39,6 @@ use crate::wind::Wind;
 
 /// Slack of the link at the start [m] (choice: the drone 0.5 m closer than the link length).
 const START_SLACK: f64 = 0.5;
-/// Tether slack Δ_s of the length set-point (eq. 63) [m] (choice: 0.5 m).
-const TETHER_SLACK: f64 = 0.5;
 /// Link tension [N] above which the link counts as taut and the mast lets go.
 const TAUT: f64 = 1.0;
 /// Descent speed of the drone's landing below w1 [m/s] (choice).
@@ -116,7 +114,7 @@ pub(super) fn start<W: Wind>(
         link_length: link,
         kite_height: config.kite.height,
         bridle_length: config.kite.bridle_height,
-        slack: TETHER_SLACK,
+        slack: r.tether_slack,
     };
     let heading = plant.outputs(0.0, &x0).heading;
     let mission = AssistedLaunch {

@@ -39,6 +39,12 @@ pub struct ScenarioOptions {
     pub drone_speed: Option<f64>,
     /// Assisted launch: height of the vertical climb h_i [m] (eq. 25, default 10).
     pub initial_height: Option<f64>,
+    /// Assisted launch: tether slack Δ_s of the length set-point [m] (eq. 63; choice: default
+    /// 2, the paper gives no value; with 0.5 the short tether between winch and KCU snaps
+    /// between slack and taut, takes 5.7 times the integrator steps and pulls the kite back
+    /// hard enough to saturate the drone's thrust for 27 s instead of 0.1 s,
+    /// docs/scenarios.md).
+    pub tether_slack: Option<f64>,
     /// Assisted launch: the drone's speed back to the ground station after the release [m/s]
     /// (choice, the paper does not give it: default 3, a multicopter's usual descent speed).
     pub return_speed: Option<f64>,
@@ -86,6 +92,7 @@ impl Default for ScenarioOptions {
             path_angle: None,
             drone_speed: None,
             initial_height: None,
+            tether_slack: None,
             return_speed: None,
             reel_speed: None,
             parking_altitude: None,
@@ -119,6 +126,8 @@ pub struct Resolved {
     pub drone_speed: f64,
     /// h_i [m].
     pub initial_height: f64,
+    /// Δ_s [m].
+    pub tether_slack: f64,
     /// Return speed of the drone [m/s].
     pub return_speed: f64,
     /// v̄_ro [m/s].
@@ -180,6 +189,7 @@ impl ScenarioOptions {
             path_angle: pick("path_angle", self.path_angle, only(assisted, deg(72.0)))?,
             drone_speed: pick("drone_speed", self.drone_speed, only(assisted, 1.0))?,
             initial_height: pick("initial_height", self.initial_height, only(assisted, 10.0))?,
+            tether_slack: pick("tether_slack", self.tether_slack, only(assisted, 2.0))?,
             return_speed: pick("return_speed", self.return_speed, only(assisted, 3.0))?,
             reel_speed: pick(
                 "reel_speed",
@@ -210,6 +220,7 @@ impl ScenarioOptions {
             check_range("path_angle", r.path_angle, deg(30.0), deg(85.0))?;
             check_positive("drone_speed", r.drone_speed, 10.0)?;
             check_positive("return_speed", r.return_speed, 10.0)?;
+            check_range("tether_slack", r.tether_slack, 0.0, 20.0)?;
             check_range("initial_height", r.initial_height, 2.0, 50.0)?;
             check_range("mast_tether_length", r.mast_tether_length, 1.0, 10.0)?;
         }

@@ -5,7 +5,7 @@
 //!
 //! Cases ([`Case`]): the parked kite (winch held, heading control), reel-out at an imposed
 //! speed (heading control), constant steering (open loop, to identify c1 of the turn-rate
-//! law, SPEC §6). Every run starts from the parked equilibrium
+//! law, docs/control.md). Every run starts from the parked equilibrium
 //! ([`crate::model::parked_state`]) at the requested tether length in the mean wind
 //! (turbulence off) at t = 0.
 
@@ -54,8 +54,8 @@ pub const HOVER_ELEVATION: f64 = std::f64::consts::FRAC_PI_3;
 pub struct SimOptions {
     /// What to simulate.
     pub case: Case,
-    /// Simulated time [s], in (0, 3600] (bounded so a run from Python ends in reasonable
-    /// wall time: the GIL is released and Ctrl-C is seen when the run returns).
+    /// Simulated time [s], in (0, 3600] (bounded for the memory of the record: an hour at
+    /// 20 Hz is about 30 MB).
     pub duration: f64,
     /// Warm-up before the recorded run [s], in [0, 600] and a whole number of control periods
     /// (default 0): the system flies this long first, winch held and controllers on, in the

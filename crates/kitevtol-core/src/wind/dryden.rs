@@ -1,10 +1,10 @@
-//! Dryden turbulence, MIL-F-8785C low altitude, category C (SPEC §4, reference/dryden.md §2-3):
+//! Dryden turbulence, MIL-F-8785C low altitude, category C (docs/wind.md):
 //! the height-dependent intensities and scale lengths, and the exact discretisation of the
 //! forming filters for any time step.
 //!
 //! The processes are kept normalised (unit variance); the gust is σ(h) times the output.
 //! One step advances them by x = V·Δt/L scale lengths with the exact transition of the
-//! continuous filter (dryden.md §3), so variance, spectrum and autocorrelation are those of
+//! continuous filter (docs/wind.md), so variance, spectrum and autocorrelation are those of
 //! the continuous model sampled at Δt, for any Δt, and stay right when h and V change from
 //! one step to the next (only x enters the transition, σ(h) multiplies the output).
 
@@ -14,7 +14,7 @@ use rand_chacha::ChaCha12Rng;
 use rand_distr::StandardNormal;
 use std::f64::consts::SQRT_2;
 
-/// Heights below 10 ft use the 10 ft parameters (common practice, dryden.md §2) [m].
+/// Heights below 10 ft use the 10 ft parameters (common practice, docs/wind.md) [m].
 pub const DRYDEN_MIN_HEIGHT: f64 = 10.0 * FOOT;
 /// The low-altitude fits end at 1000 ft, where they are isotropic; above it they are held [m].
 pub const DRYDEN_MAX_HEIGHT: f64 = 1000.0 * FOOT;
@@ -116,7 +116,7 @@ impl FirstOrderStep {
 }
 
 /// Exact transition of the normalised two-state (v, w) process over x scale lengths, with
-/// stationary covariance P = [[1, 1/√2], [1/√2, 1]]: ζ ← F ζ + chol(Q) η (dryden.md §3).
+/// stationary covariance P = [[1, 1/√2], [1/√2, 1]]: ζ ← F ζ + chol(Q) η (docs/wind.md).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SecondOrderStep {
     f11: f64,
@@ -269,7 +269,7 @@ mod tests {
 
     #[test]
     fn process_noise_matches_the_small_step_series() {
-        // dryden.md §3: Q11 ≈ 2x − 2x², Q12 ≈ √2(x² − 4x³/3), Q22 ≈ 4x³/3 − 2x⁴; at x = 1e-3
+        // docs/wind.md: Q11 ≈ 2x − 2x², Q12 ≈ √2(x² − 4x³/3), Q22 ≈ 4x³/3 − 2x⁴; at x = 1e-3
         // the neglected terms are O(x³), O(x⁴), O(x⁵): relative 1e-5 tolerance.
         let x: f64 = 1e-3;
         let (_, l) = transition(x);
@@ -283,7 +283,7 @@ mod tests {
     #[test]
     fn lagged_covariance_is_the_analytic_autocorrelation() {
         // Cov(out_k, out_0) = cᵀ F^k P c must equal ρ(kx) = (1 − kx/2) e^(−kx) exactly
-        // (dryden.md §2): the recursion samples the continuous process without error.
+        // (docs/wind.md): the recursion samples the continuous process without error.
         let c = Vector2::new(1.224_744_871_391_589, -0.366_025_403_784_438_6);
         for x in [0.01, 0.2, 1.5] {
             let (f, _) = transition(x);
@@ -302,7 +302,7 @@ mod tests {
 
     #[test]
     fn fits_match_the_reference_table_and_are_isotropic_at_1000_ft() {
-        // reference/dryden.md §2 table: L_u printed to 0.1 m or 1 m, ratios to 0.001; the
+        // docs/wind.md table: L_u printed to 0.1 m or 1 m, ratios to 0.001; the
         // tolerance is the printed rounding (half a unit) plus 1e-4 relative.
         for (h, l_u, ratio) in [
             (10.0 * FOOT, 23.1, 1.963),

@@ -7,7 +7,7 @@
 //! geometrically from `level_min` to `level_max` (the Dryden scale length L_w = h grows with
 //! height, so geometric spacing keeps the spacing a fixed fraction of L_w). Each level
 //! carries one independent, normalised Dryden process per component (u, v, w), generated
-//! with the exact recursion of reference/dryden.md §3 for the parameters at h_k, and stored
+//! with the exact recursion of docs/wind.md for the parameters at h_k, and stored
 //! as a function of the frozen-field coordinate s = t − x/V_k (Taylor's hypothesis: the
 //! field is advected downwind with speed V_k, x along the mean wind). A query at (x, z, t)
 //! interpolates linearly in s on the two levels around z and blends them with the
@@ -25,7 +25,7 @@
 //!
 //! **"Airspeed" V.** The Dryden time scale needs the speed V through the frozen field.
 //! For the bodies of a VTOL launch (a parked kite, a hovering drone, a tether at rest) the
-//! speed relative to the mean air mass is the mean wind itself (reference/dryden.md §4), so
+//! speed relative to the mean air mass is the mean wind itself (docs/wind.md), so
 //! V_k = max(U(h_k), `speed_floor`). The same V_k advects the field, so a body fixed in the
 //! ground frame sees exactly the temporal Dryden spectrum with V = U(h), and a body moving
 //! along x sees it Doppler-shifted by t − x/V_k, as Taylor's hypothesis says. The floor

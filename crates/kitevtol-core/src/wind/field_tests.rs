@@ -123,7 +123,7 @@ fn airspeed_is_the_mean_wind_at_the_level_with_a_floor() {
 #[test]
 fn a_body_at_rest_sees_the_dryden_time_scale_of_v_equal_u() {
     // At a fixed point on a level (h ≈ 33 m) the autocorrelation of w must be
-    // (1 − Vτ/2L)e^(−Vτ/L) with V = U(h) (dryden.md §2, §4), at τ = 0.5, 1, 2 L/V, within 4
+    // (1 − Vτ/2L)e^(−Vτ/L) with V = U(h) (docs/wind.md), at τ = 0.5, 1, 2 L/V, within 4
     // Bartlett standard errors of the sample autocorrelation (record 3000 s ≈ 1000 L/V).
     let f = WindField::new(&config(8.0, 11), 3000.0).unwrap();
     let k = 6;

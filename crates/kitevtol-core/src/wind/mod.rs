@@ -1,5 +1,5 @@
 //! The wind that every body (kite particles, tether, KCU, drone) flies in: the MIL-F-8785C
-//! shear (eq. 24), Dryden turbulence, and the [`WindField`] that combines them (SPEC §4).
+//! shear (eq. 24), Dryden turbulence, and the [`WindField`] that combines them (docs/wind.md).
 
 pub mod dryden;
 pub mod field;

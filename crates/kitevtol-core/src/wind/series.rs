@@ -13,7 +13,7 @@ pub const MAX_SERIES_SAMPLES: usize = 50_000_000;
 /// One body's Dryden turbulence, advanced step by step (ChaCha12 stream 0 of `seed`).
 ///
 /// Each [`advance`](Self::advance) applies the exact transition for the current height and
-/// speed, so variance and spectrum stay right while they change (reference/dryden.md §3).
+/// speed, so variance and spectrum stay right while they change (docs/wind.md).
 #[derive(Debug, Clone)]
 pub struct DrydenTurbulence {
     state: DrydenState,

@@ -1,4 +1,4 @@
-//! The mean wind: MIL-F-8785C logarithmic shear (paper eq. 24, SPEC §4, reference/dryden.md §1)
+//! The mean wind: MIL-F-8785C logarithmic shear (paper eq. 24, docs/wind.md)
 //! and the release altitude derived from it (paper IV.A.1, Fig. 9).
 //!
 //! Eq. 24 is u(h) = W20 · ln(h/z0) / ln(20 ft/z0). Only the ratios h/z0 and 20 ft/z0 enter,
@@ -98,7 +98,7 @@ impl Shear {
 
 /// Release altitude h_r [m] at which eq. 24 (the log law, without the 1000 ft hold) predicts
 /// the wind `v_required` [m/s] for a reference wind `w20` [m/s] and roughness `z0` [m]:
-/// h_r = z0 · exp(ln(20 ft/z0) · v_required/W20) (SPEC §4). Above 1000 ft (304.8 m) the
+/// h_r = z0 · exp(ln(20 ft/z0) · v_required/W20) (docs/wind.md). Above 1000 ft (304.8 m) the
 /// result is an extrapolation of the log law, as in the paper's Fig. 9.
 pub fn release_altitude(w20: f64, v_required: f64, z0: f64) -> Result<f64> {
     check_positive("w20", w20, 60.0)?;
@@ -144,7 +144,7 @@ mod tests {
 
     #[test]
     fn profile_matches_the_reference_table() {
-        // reference/dryden.md §1 table, given to 3 decimals: tolerance 1e-3 (half an ulp of
+        // docs/wind.md table, given to 3 decimals: tolerance 1e-3 (half an ulp of
         // the table is 5e-4, plus rounding of the printed heights).
         let s = shear(NearGround::Hold);
         let table = [
@@ -193,7 +193,7 @@ mod tests {
     #[test]
     fn release_altitude_reproduces_the_paper() {
         let z0 = 0.15 * FOOT;
-        // SPEC §4: W20 = 5 m/s gives ≈ 115 m with 8.0 m/s and ≈ 126 m (the paper's value)
+        // docs/wind.md: W20 = 5 m/s gives ≈ 115 m with 8.0 m/s and ≈ 126 m (the paper's value)
         // with 8.1 m/s; checked to ±1 m (the paper rounds to metres).
         assert!((release_altitude(5.0, 8.0, z0).unwrap() - 114.8).abs() < 1.0);
         assert!((release_altitude(5.0, 8.1, z0).unwrap() - 126.0).abs() < 1.0);

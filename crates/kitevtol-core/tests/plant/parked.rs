@@ -1,5 +1,5 @@
 //! The parked kite: the Newton equilibrium at full stiffness stays put and attracts nearby
-//! states; its elevation compared with the point-kite steady state (SPEC §2) for the same
+//! states; its elevation compared with the point-kite steady state (docs/analysis.md) for the same
 //! polars.
 
 use super::support::{plant, rk4};
@@ -8,7 +8,7 @@ use kitevtol_core::aero::Polar;
 use kitevtol_core::model::{PlantOptions, parked_state};
 use std::f64::consts::FRAC_PI_2;
 
-/// Point-kite parking elevation (SPEC §2, eq. 1-4) for pitch Θ_t: the highest root β of
+/// Point-kite parking elevation (docs/analysis.md, eq. 1-4) for pitch Θ_t: the highest root β of
 /// tan β − (L − m g)/D with α = π/2 − β + Θ_t, by bisection on a 0.1° grid.
 fn point_kite_beta(cfg: &SystemConfig, vw: f64, pitch: f64) -> Option<f64> {
     let polar = Polar::new(&cfg.kite.polar).unwrap();

@@ -38,6 +38,6 @@ fn reel_out_at_one_metre_per_second() {
     );
     // Reeling out lowers the apparent wind: the tether force drops (336 N parked, 40 N
     // measured after 5 s while the kite still adjusts) but stays positive and the kite stays
-    // aloft (64° measured; SPEC §2 equilibria exist for v_ro = 1 m/s at 10 m/s).
+    // aloft (64° measured; docs/analysis.md equilibria exist for v_ro = 1 m/s at 10 m/s).
     assert!(o.tether_force > 10.0 && o.elevation > 50f64.to_radians());
 }

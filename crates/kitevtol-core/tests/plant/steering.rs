@@ -1,5 +1,5 @@
 //! Steering and heading: positive u_s turns the kite to positive tangential heading Ψ_t
-//! (reference/kps4.md §2); the parked kite is unstable in heading without control (gravity
+//! (docs/model.md); the parked kite is unstable in heading without control (gravity
 //! turns it towards the ground, the c2 term of the turn-rate law, §5) and a simple heading
 //! feedback on u_s holds it — the reason the paper parks under heading control.
 

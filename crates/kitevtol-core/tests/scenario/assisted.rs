@@ -20,7 +20,8 @@ fn default_assisted_launch_releases_the_kite_and_lands_the_drone() {
     );
     // The release comes when the follower passes w5 (its target runs the 3 m look-ahead
     // ahead): not before the drone could fly the path to w5 at v_d = 1 m/s, and later by the
-    // time the thrust was saturated (hedging slows the reference) and the lift-off.
+    // time the thrust was saturated (hedging slows the reference) and the lift-off
+    // (measured 143 s with 0.1 s of saturation).
     let path = LaunchPath::new(10.0, 72f64.to_radians(), 130.0).unwrap();
     let to_w5: f64 = path.segments()[..=LaunchPath::RELEASE_SEGMENT]
         .iter()
@@ -37,7 +38,7 @@ fn default_assisted_launch_releases_the_kite_and_lands_the_drone() {
         "{t_r} vs {to_w5} + {sat}"
     );
     // The kite hangs a link length and its own height below the drone, which is released
-    // h_r = 130 m above its start at 13.6 m: the kite top is near 130 m then (measured 136.5).
+    // h_r = 130 m above its start at 13.6 m: the kite top is near 130 m then (measured 137.5).
     let z_r = r.metrics.release_altitude.unwrap();
     assert!((z_r - 130.0).abs() < 15.0, "{z_r}");
     // The drone's battery lasts the flight, and nothing hits the ground.

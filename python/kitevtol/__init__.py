@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from . import _core, analysis, model, wind
 from .sim import SimOptions, SimulationResult, simulate
+from .scenario import PlannedPath, ScenarioResult, run
 from .config import (
     DroneConfig,
     EnvironmentConfig,
@@ -34,14 +35,17 @@ __all__ = [
     "KitevtolError",
     "LaunchConfig",
     "NoSolutionError",
+    "PlannedPath",
     "PolarConfig",
     "SimOptions",
     "SimulationError",
+    "ScenarioResult",
     "SimulationResult",
     "SystemConfig",
     "TetherConfig",
     "WinchConfig",
     "WindConfig",
     "__version__",
+    "run",
     "simulate",
 ]

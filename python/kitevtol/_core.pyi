@@ -1,6 +1,7 @@
 """Type stubs of the compiled engine module kitevtol._core (internal; use the kitevtol API)."""
 
-from typing import final
+from collections.abc import Callable
+from typing import Any, final
 
 import numpy as np
 import numpy.typing as npt
@@ -10,6 +11,7 @@ __all__ = [
     "ConfigError",
     "IoError",
     "KitevtolError",
+    "LaunchPath",
     "NoSolutionError",
     "Plant",
     "SimulationError",
@@ -18,17 +20,22 @@ __all__ = [
     "config_from_toml",
     "config_to_toml",
     "default_config_json",
+    "default_scenario_options_json",
     "default_sim_options_json",
     "equilibrium_elevations",
     "landing_reel_speed",
     "launch_decision",
+    "lqr",
     "min_wind_speed",
     "parking_map",
     "polar_eval",
     "reel_map",
+    "run_scenario",
+    "scenario_names",
     "simulate",
     "size_drone",
     "validate_config_json",
+    "validate_scenario_options",
     "validate_sim_options_json",
     "wind_min_w20",
     "wind_release_altitude",
@@ -112,9 +119,16 @@ def launch_decision(config_json: str, w20: float, pitch: float) -> tuple[str, fl
 def simulate(config_json: str, options_json: str) -> dict[str, object]: ...
 def default_sim_options_json() -> str: ...
 def validate_sim_options_json(options_json: str) -> str: ...
+def scenario_names() -> list[str]: ...
+def default_scenario_options_json() -> str: ...
+def validate_scenario_options(scenario: str, options_json: str) -> tuple[str, dict[str, float | None]]: ...
+def run_scenario(
+    config_json: str, scenario: str, options_json: str, progress: Callable[[float], object] | None = None
+) -> dict[str, Any]: ...
 
+@final
 class LaunchPath:
-    def __init__(self, initial_height: float, path_angle: float, release_altitude: float) -> None: ...
+    def __new__(cls, initial_height: float, path_angle: float, release_altitude: float) -> Self: ...
     @property
     def waypoints(self) -> npt.NDArray[np.float64]: ...
     @property

@@ -152,6 +152,99 @@ def simulate_cmd(case: str, config_path: str | None, out_dir: str | None, no_fig
     _print_summary(summary)
 
 
+def _scenario(_ctx: click.Context, _param: click.Parameter, value: str) -> str:
+    from .scenario import SCENARIOS, scenario_name
+
+    try:
+        return scenario_name(value)
+    except KitevtolError:
+        raise click.BadParameter(f"{value!r} is not one of {', '.join(SCENARIOS)} (or with '_')") from None
+
+
+def _settings(_ctx: click.Context, _param: click.Parameter, values: tuple[str, ...]) -> dict[str, Any]:
+    """``key=value`` pairs as options: the value read as JSON (numbers, true/false, null,
+    lists, objects) or else kept as text; a dotted key sets a field of a section
+    (``heading.kp=2``)."""
+    out: dict[str, Any] = {}
+    for item in values:
+        key, sep, text = item.partition("=")
+        key = key.strip()
+        if not sep or not key:
+            raise click.BadParameter(f"{item!r} is not key=value", param_hint="'--set'")
+        try:
+            value: Any = json.loads(text)
+        except json.JSONDecodeError:
+            value = text
+        *sections, leaf = key.split(".")
+        node = out
+        for section in sections:
+            node = node.setdefault(section, {})
+            if not isinstance(node, dict):
+                raise click.BadParameter(f"{key!r}: {section} is set to a value and a section", param_hint="'--set'")
+        node[leaf] = value
+    return out
+
+
+@cli.command("run")
+@click.argument("name", callback=_scenario, metavar="NAME")
+@click.option("--w20", type=float, default=None, help="Mean wind at 20 ft [m/s] (default: the scenario's: assisted launch 5, mast launch 8, landing 7).")
+@click.option("--seed", type=click.IntRange(min=0), default=None, help="Turbulence seed (default: the configuration's).")
+@click.option("--config", "config_path", type=click.Path(exists=True, dir_okay=False), help="TOML: the system configuration's sections and a [scenario] table of options.")
+@click.option("--set", "settings", multiple=True, metavar="KEY=VALUE", callback=_settings, help="A scenario option by name, as kitevtol.run takes it (SI units, radians), e.g. reel_speed=-3 or heading.kp=2; repeatable.")
+@click.option("--out", "out_dir", type=click.Path(file_okay=False), default=None, help="Folder for the series (series.csv, metadata.json, result.npz) and the standard plots.")
+@click.option("--no-figures", is_flag=True, help="With --out: skip the plots.")
+@click.option("--animation", "animate", is_flag=True, help="With --out: also write animation.gif.")
+@click.option("--json", "as_json", is_flag=True, help="Print the verdict and the metrics as JSON (SI units, radians).")
+def run_cmd(name: str, w20: float | None, seed: int | None, config_path: str | None, settings: dict[str, Any], out_dir: str | None, no_figures: bool, animate: bool, as_json: bool) -> None:
+    """Run the scenario NAME (assisted-launch, mast-launch, landing) to its verdict. Prints
+    the verdict and the metrics; the exit status is 0 for every completed run, whatever its
+    verdict, and 2 for bad input."""
+    from .scenario import run
+
+    folder = _output_folder(out_dir) if out_dir else None
+    overrides = dict(settings)
+    for key, value in (("w20", w20), ("seed", seed)):
+        if value is not None:
+            overrides[key] = value
+    show = not as_json and sys.stderr.isatty()
+    if show:
+        with click.progressbar(length=1000, label=name, file=sys.stderr, show_percent=True) as bar:
+
+            def progress(t: float, limit: float) -> None:
+                done = min(int(1000 * t / limit), 1000) if limit > 0 else 0
+                if done > bar.pos:
+                    bar.update(done - bar.pos)
+
+            result = run(name, config_path, progress=progress, **overrides)
+    else:
+        result = run(name, config_path, **overrides)
+    summary = result.summary()
+    written = result.write(folder, figures=not no_figures, animation=animate) if folder is not None else []
+    if as_json:
+        click.echo(json.dumps(summary, indent=2))
+        return
+    verdict = "success" if result.success else f"FAILURE ({result.reason})"
+    click.echo(f"{result.scenario}: {verdict} at t = {result.t_end:.2f} s: {result.message}")
+    click.echo("phases: " + ", ".join(f"{n} at {t:.1f} s" for n, t in result.phases))
+    for key, value in result.metrics.items():
+        if value is None:
+            click.echo(f"{key:>20}: -")
+        elif key == "max_elevation":
+            click.echo(f"{key:>20}: {math.degrees(value):10.3f} deg")
+        else:
+            click.echo(f"{key:>20}: {value:10.4g} {_METRIC_UNITS.get(key, '')}".rstrip())
+    click.echo(f"{'wall_time':>20}: {result.wall_time:10.4g} s")
+    click.echo(f"{'real_time_factor':>20}: {result.real_time_factor:10.4g}")
+    for path in written:
+        click.echo(f"wrote {path}", err=True)
+
+
+_METRIC_UNITS = {
+    "release_time": "s", "release_altitude": "m", "peak_tether_force": "N", "peak_link_force": "N", "saturation_time": "s",
+    "drone_energy": "J", "battery_energy": "J", "duration": "s", "min_clearance": "m", "final_altitude": "m", "final_tether_length": "m",
+}
+
+
 _UNITS = {"wind_speed_at_kite": "m/s", "winch_force": "N", "tether_length": "m", "reel_speed": "m/s", "wall_time": "s", "duration": "s", "warmup": "s", "outcome_time": "s"}
 
 
@@ -179,6 +272,9 @@ def main() -> None:
         cli(standalone_mode=False)
     except click.exceptions.Abort:
         sys.exit(130)
+    except click.UsageError as exc:  # bad input on the command line: one line, no usage
+        click.echo(f"kitevtol: error: {exc.format_message()}", err=True)
+        sys.exit(exc.exit_code)
     except click.ClickException as exc:
         exc.show()
         sys.exit(exc.exit_code)

@@ -49,6 +49,7 @@ import numpy.typing as npt
 
 from . import _core
 from ._checks import scalar, seed as check_seed
+from ._io import json_clean, load_npz, save_figure, save_npz, write_csv, write_json
 from .config import SystemConfig, resolve
 from .errors import ConfigError, SimulationError
 
@@ -247,24 +248,18 @@ class SimulationResult:
             meta["config"] = cfg.to_dict()
         meta["events"] = [list(e) for e in meta.get("events", [])]
         data = {"case": self.case, "point_names": list(self.point_names), "outcome": dict(self.outcome), "metadata": meta}
-        return typing.cast(dict[str, Any], _json_clean(data))
+        return typing.cast(dict[str, Any], json_clean(data))
 
     def save(self, path: str | os.PathLike[str]) -> pathlib.Path:
         """Writes the run to one ``.npz`` file (every array, and the metadata as JSON text);
         :meth:`load` reads it back. Returns the path written."""
-        target = pathlib.Path(path)
-        if target.suffix != ".npz":
-            target = target.with_suffix(target.suffix + ".npz")
-        arrays = {name: getattr(self, name) for name in _SERIES}
-        np.savez_compressed(target, positions=self.positions, metadata=np.array(json.dumps(self.metadata_json())), **arrays)
-        return target
+        arrays = {name: getattr(self, name) for name in (*_SERIES, "positions")}
+        return save_npz(path, arrays, self.metadata_json())
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> SimulationResult:
         """Reads a run written by :meth:`save`."""
-        with np.load(path, allow_pickle=False) as data:
-            info = json.loads(str(data["metadata"]))
-            arrays = {name: data[name] for name in (*_SERIES, "positions")}
+        info, arrays = load_npz(path, (*_SERIES, "positions"))
         meta = info["metadata"]
         if isinstance(meta.get("config"), dict):
             meta["config"] = SystemConfig.from_dict(meta["config"])
@@ -278,38 +273,15 @@ class SimulationResult:
         ``simulation.png`` (:func:`kitevtol.plot.simulation`). Returns the paths written."""
         out = pathlib.Path(folder)
         out.mkdir(parents=True, exist_ok=True)
-        cols = self.columns()
-        csv = out / "series.csv"
-        np.savetxt(csv, np.column_stack(list(cols.values())), delimiter=",", header=",".join(cols), comments="", fmt="%.17g")
-        meta = out / "metadata.json"
-        meta.write_text(json.dumps(self.metadata_json(), indent=2) + "\n", encoding="utf-8")
-        written = [csv, meta, self.save(out / "result.npz")]
+        written = [write_csv(out / "series.csv", self.columns()), write_json(out / "metadata.json", self.metadata_json()), self.save(out / "result.npz")]
         if figures:
             import matplotlib
 
             matplotlib.use("Agg")
-            import matplotlib.pyplot as plt
-
             from .plot import simulation
 
-            fig = simulation(self)
-            png = out / "simulation.png"
-            fig.savefig(png, dpi=120, bbox_inches="tight")
-            plt.close(fig)
-            written.append(png)
+            written.append(save_figure(simulation(self), out / "simulation.png"))
         return written
-
-
-def _json_clean(value: Any) -> Any:
-    if isinstance(value, dict):
-        return {str(k): _json_clean(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_json_clean(v) for v in value]
-    if isinstance(value, (float, np.floating)):
-        return float(value) if math.isfinite(value) else None
-    if isinstance(value, np.generic):
-        return value.item()
-    return value
 
 
 def _case_name(case: Any) -> str:

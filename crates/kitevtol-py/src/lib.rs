@@ -7,6 +7,7 @@ mod config;
 mod control;
 mod errors;
 mod plant;
+mod scenario;
 mod sim;
 mod wind;
 
@@ -35,6 +36,11 @@ mod _core {
 
     #[pymodule_export]
     use crate::plant::Plant;
+
+    #[pymodule_export]
+    use crate::scenario::{
+        default_scenario_options_json, run_scenario, scenario_names, validate_scenario_options,
+    };
 
     #[pymodule_export]
     use crate::sim::{default_sim_options_json, simulate, validate_sim_options_json};

@@ -44,6 +44,7 @@ HEADING_STD_TOL = 10.0  # deg: ... and its standard deviation below it passes
 PITCH_TOL = 1.5  # deg: mean pitch over the reel-in within the paper's +- it passes
 STEADY_REEL_STD = 0.2  # m/s: std of the reel speed over the reel-in below it is quasi-steady
 NEAR_VERTICAL = 3.0  # deg: a largest x_W z_W-plane elevation within 90 +- it is "beta ~ 90 deg"
+SATURATION_ALTITUDE = 30.0  # m: thrust at its limit with the drone above it is "at altitude"
 RTF_TARGET = 1000.0  # real-time factor on one core (the target)
 
 
@@ -84,7 +85,10 @@ def summarize_series(result: dict, path: Path) -> dict:
     first = next((r for r in rows if r["thrust"] >= 0.999 * t_max), None)
     released = [names.index(p) for p in ("released", "drone_landed") if p in names]
     heading = [r["heading"] for r in rows if int(r["phase"]) in released]
+    dt = rows[1]["t"] - rows[0]["t"] if len(rows) > 1 else 0.0
+    aloft = sum(dt for r in rows if r["thrust"] >= 0.999 * t_max and r["drone_z"] > SATURATION_ALTITUDE)
     return {
+        "saturation_aloft": aloft,
         "saturation_start": None
         if first is None
         else {"t": first["t"], "drone_z": first["drone_z"], "kite_z": first["kite_z"]},
@@ -228,11 +232,13 @@ def claims(data: dict) -> list[tuple[str, str, str, str]]:
             sat = metric(rs, "saturation_time")
             starts = [r["summary"]["saturation_start"] for r in rs if r.get("summary")]
             alt = [s["drone_z"] for s in starts if s]
-            t0 = [s["t"] for s in starts if s]
-            rows.append((f"  thrust saturation, h_r = {h} m: time at the limit [s]; first at t [s], drone altitude [m]",
+            aloft = [r["summary"].get("saturation_aloft") for r in rs if r.get("summary")]
+            aloft = [x for x in aloft if x is not None]
+            rows.append((f"  thrust at its limit, h_r = {h} m: in all [s]; with the drone above "
+                         f"{SATURATION_ALTITUDE:.0f} m [s]; first at drone altitude [m]",
                          "saturates at altitude (Fig. 13)",
-                         f"{spread(sat)}; t {spread(t0)}, z {spread(alt)}",
-                         ok(bool(sat) and all(x > 0 for x in sat))))
+                         f"{spread(sat)}; {spread(aloft)}; {spread(alt)}",
+                         ok(bool(aloft) and all(x > 0 for x in aloft))))
             rows.append((f"  peak link force [N], h_r = {h} m", "not given", spread(metric(rs, "peak_link_force"), 0),
                          "reported"))
             e = metric(rs, "drone_energy")

@@ -68,6 +68,7 @@ fn parameters<'py>(py: Python<'py>, r: &Resolved) -> PyResult<Bound<'py, PyDict>
         ("path_angle", r.path_angle),
         ("drone_speed", r.drone_speed),
         ("initial_height", r.initial_height),
+        ("tether_slack", r.tether_slack),
         ("return_speed", r.return_speed),
         ("reel_speed", r.reel_speed),
         ("parking_altitude", r.parking_altitude),

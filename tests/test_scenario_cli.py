@@ -25,7 +25,7 @@ def _cli(*args: str) -> subprocess.CompletedProcess[str]:
 
 
 def test_run_json_has_exactly_the_documented_keys_and_writes_the_series_and_plots(tmp_path) -> None:
-    out = CliRunner().invoke(cli, ["run", "landing", "--seed", "4", "--set", "reel_speed=-2", "--set", "heading.kp=1.4", "--out", str(tmp_path), "--json"])
+    out = CliRunner().invoke(cli, ["run", "landing", "--seed", "0", "--set", "reel_speed=-0.5", "--set", "heading.kp=1.4", "--out", str(tmp_path), "--json"])
     assert out.exit_code == 0, out.output
     data = json.loads(out.stdout)
     assert set(data) == _KEYS
@@ -36,7 +36,7 @@ def test_run_json_has_exactly_the_documented_keys_and_writes_the_series_and_plot
     for name in ("series.csv", "metadata.json", "result.npz", *(f"{f}.png" for f in plots.FIGURES), "overview.png"):
         assert (tmp_path / name).stat().st_size > 1000, name
     meta = json.loads((tmp_path / "metadata.json").read_text())
-    assert meta["parameters"]["reel_speed"] == -2.0 and meta["metadata"]["options"]["heading"]["kp"] == 1.4 and meta["metadata"]["seed"] == 4
+    assert meta["parameters"]["reel_speed"] == -0.5 and meta["metadata"]["options"]["heading"]["kp"] == 1.4 and meta["metadata"]["seed"] == 0
     back = kitevtol.ScenarioResult.load(tmp_path / "result.npz")
     rows = np.loadtxt(tmp_path / "series.csv", delimiter=",", skiprows=1)
     header = (tmp_path / "series.csv").read_text().splitlines()[0].split(",")

@@ -105,7 +105,10 @@ pub fn config_error_type(py: Python<'_>) -> PyResult<&Bound<'_, PyType>> {
         .get_or_try_init(py, || {
             let bases = PyTuple::new(
                 py,
-                [py.get_type::<KitevtolError>(), py.get_type::<PyValueError>()],
+                [
+                    py.get_type::<KitevtolError>(),
+                    py.get_type::<PyValueError>(),
+                ],
             )?;
             exception_type(
                 py,

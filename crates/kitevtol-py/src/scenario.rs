@@ -144,20 +144,6 @@ pub fn run_scenario<'py>(
     convert(py, result)
 }
 
-/// The names of the `points` recorded points: `names` itself when it names them, else (a
-/// list of state components `<point>.x`, `<point>.y`, …) the points of its `.x` entries.
-fn point_names_of(names: Vec<String>, points: usize) -> Vec<String> {
-    if names.len() == points {
-        return names;
-    }
-    names
-        .iter()
-        .filter_map(|n| n.strip_suffix(".x"))
-        .map(str::to_owned)
-        .take(points)
-        .collect()
-}
-
 /// The result as a dict of numpy arrays and plain values.
 fn convert<'py>(py: Python<'py>, result: ScenarioResult) -> PyResult<Bound<'py, PyDict>> {
     let ScenarioResult {
@@ -178,8 +164,7 @@ fn convert<'py>(py: Python<'py>, result: ScenarioResult) -> PyResult<Bound<'py, 
     } = result;
     let out = PyDict::new(py);
     let n_t = series.len();
-    let points = series.positions.len() / (3 * n_t).max(1);
-    let point_names = point_names_of(point_names, points);
+    let points = point_names.len();
     // Every field named: a column added to `Series` fails to compile here until passed on.
     let Series {
         t,

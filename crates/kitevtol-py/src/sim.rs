@@ -68,7 +68,9 @@ pub fn simulate<'py>(
         Ok(r) => r,
         // The handler's own exception (KeyboardInterrupt for the default SIGINT handler).
         Err(Error::Interrupted { .. }) if signal.is_some() => {
-            return Err(signal.take().unwrap_or_else(|| to_py(Error::Interrupted { t: 0.0 })));
+            return Err(signal
+                .take()
+                .unwrap_or_else(|| to_py(Error::Interrupted { t: 0.0 })));
         }
         Err(e) => return Err(to_py(e)),
     };

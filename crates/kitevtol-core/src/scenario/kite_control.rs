@@ -3,7 +3,8 @@
 //! controller turning a reel-speed set-point into the motor torque.
 
 use crate::control::{
-    Controller, HeadingController, HeadingInput, WinchSpeedController, WinchSpeedInput,
+    Controller, HeadingController, HeadingInput, WinchForceController, WinchForceInput,
+    WinchForceParams, WinchSpeedController, WinchSpeedInput,
 };
 use crate::error::Result;
 use crate::model::PlantOutputs;
@@ -63,5 +64,51 @@ impl KiteControl {
                 tension: y.tether_force,
             },
         )
+    }
+}
+
+/// The winch of the force-controlled scenarios (mast launch, landing): the tether-force state
+/// machine (eq. 64) at the nominal speed v̄_ro while `reeling`, else held at speed 0.
+#[derive(Debug, Clone)]
+pub(super) struct ForceReel {
+    force: WinchForceController,
+    hold: WinchSpeedController,
+    drum_radius: f64,
+}
+
+impl ForceReel {
+    /// The force controller of `options` at the nominal speed `nominal_speed` [m/s] for the
+    /// drum `drum`.
+    pub fn new(options: &ScenarioOptions, drum: WinchModel, nominal_speed: f64) -> Result<Self> {
+        let hold = WinchSpeedController::new(options.winch_speed, drum)?;
+        let params = WinchForceParams {
+            nominal_speed,
+            ..options.winch_force
+        };
+        Ok(Self {
+            force: WinchForceController::new(params, hold.clone())?,
+            hold,
+            drum_radius: drum.radius,
+        })
+    }
+
+    /// Motor torque [N m] and reel-speed set-point [m/s] for the sample.
+    pub fn torque(&mut self, dt: f64, reeling: bool, y: &PlantOutputs) -> (f64, f64) {
+        let omega = y.reel_speed / self.drum_radius;
+        if reeling {
+            let input = WinchForceInput {
+                tension: y.tether_force,
+                omega,
+            };
+            let out = self.force.update(dt, &input);
+            (out.torque, out.set_point)
+        } else {
+            let input = WinchSpeedInput {
+                set_point: 0.0,
+                omega,
+                tension: y.tether_force,
+            };
+            (self.hold.update(dt, &input), 0.0)
+        }
     }
 }

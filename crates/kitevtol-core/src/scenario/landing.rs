@@ -6,15 +6,12 @@
 //! tether length whose kite top B is at h_p; the gusts switch on at t = 0, and the winch
 //! holds the tether for `HOLD` seconds before the reel-in starts.
 
-use super::kite_control::KiteControl;
+use super::kite_control::{ForceReel, KiteControl};
 use super::mission::{Mission, Start};
 use super::options::{Resolved, ScenarioOptions};
 use super::phase::Phase;
 use super::series::Commands;
 use crate::config::SystemConfig;
-use crate::control::{
-    Controller, WinchForceController, WinchForceInput, WinchForceParams, WinchSpeedController,
-};
 use crate::error::{Error, Result};
 use crate::model::{Plant, PlantInputs, PlantOutputs, WinchInput, parked_state};
 use crate::wind::Wind;
@@ -26,8 +23,7 @@ const HOLD: f64 = 5.0;
 struct Landing {
     phase: Phase,
     kite: KiteControl,
-    force: WinchForceController,
-    drum_radius: f64,
+    winch: ForceReel,
 }
 
 /// The tether length [m] at which the parked kite's top is at `altitude` [m]: the parked
@@ -68,14 +64,7 @@ pub(super) fn start<W: Wind>(
     let mission = Landing {
         phase: Phase::Parked,
         kite: KiteControl::new(options, drum, heading)?,
-        force: WinchForceController::new(
-            WinchForceParams {
-                nominal_speed: r.reel_speed,
-                ..options.winch_force
-            },
-            WinchSpeedController::new(options.winch_speed, drum)?,
-        )?,
-        drum_radius: drum.radius,
+        winch: ForceReel::new(options, drum, r.reel_speed)?,
     };
     Ok(Start {
         x0,
@@ -98,18 +87,7 @@ impl Mission for Landing {
         if self.phase == Phase::Parked && t >= HOLD - 1e-9 {
             self.phase = Phase::ReelIn;
         }
-        let (torque, v_set) = if self.phase == Phase::ReelIn {
-            let out = self.force.update(
-                dt,
-                &WinchForceInput {
-                    tension: y.tether_force,
-                    omega: y.reel_speed / self.drum_radius,
-                },
-            );
-            (out.torque, out.set_point)
-        } else {
-            (self.kite.reel(dt, 0.0, y), 0.0)
-        };
+        let (torque, v_set) = self.winch.torque(dt, self.phase == Phase::ReelIn, y);
         inputs.winch = WinchInput::Torque(torque);
         let (u, reference) = self.kite.steer(dt, y);
         inputs.kite.steering = u;

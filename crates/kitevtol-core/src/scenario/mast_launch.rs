@@ -8,16 +8,13 @@
 
 use nalgebra::Vector3;
 
-use super::kite_control::KiteControl;
+use super::kite_control::{ForceReel, KiteControl};
 use super::mission::{Mission, Start};
 use super::options::{Resolved, ScenarioOptions};
 use super::parking::ParkingMonitor;
 use super::phase::Phase;
 use super::series::Commands;
 use crate::config::SystemConfig;
-use crate::control::{
-    Controller, WinchForceController, WinchForceInput, WinchForceParams, WinchSpeedController,
-};
 use crate::error::Result;
 use crate::model::mast_state;
 use crate::model::{Plant, PlantInputs, PlantOutputs, WinchInput};
@@ -30,8 +27,7 @@ const SETTLE: f64 = 1.0;
 struct MastLaunch {
     phase: Phase,
     kite: KiteControl,
-    force: WinchForceController,
-    drum_radius: f64,
+    winch: ForceReel,
     target_altitude: f64,
     parking: ParkingMonitor,
 }
@@ -53,14 +49,7 @@ pub(super) fn start<W: Wind>(
     let mission = MastLaunch {
         phase: Phase::OnMast,
         kite: KiteControl::new(options, drum, heading)?,
-        force: WinchForceController::new(
-            WinchForceParams {
-                nominal_speed: r.reel_speed,
-                ..options.winch_force
-            },
-            WinchSpeedController::new(options.winch_speed, drum)?,
-        )?,
-        drum_radius: drum.radius,
+        winch: ForceReel::new(options, drum, r.reel_speed)?,
         target_altitude: r.release_altitude,
         parking: ParkingMonitor::default(),
     };
@@ -91,18 +80,7 @@ impl Mission for MastLaunch {
         if self.phase == Phase::ReelOut && y.kite_position.z >= self.target_altitude {
             self.phase = Phase::Parking;
         }
-        let (torque, v_set) = if self.phase == Phase::ReelOut {
-            let out = self.force.update(
-                dt,
-                &WinchForceInput {
-                    tension: y.tether_force,
-                    omega: y.reel_speed / self.drum_radius,
-                },
-            );
-            (out.torque, out.set_point)
-        } else {
-            (self.kite.reel(dt, 0.0, y), 0.0)
-        };
+        let (torque, v_set) = self.winch.torque(dt, self.phase == Phase::ReelOut, y);
         inputs.winch = WinchInput::Torque(torque);
         let mut c = Commands {
             reel_speed_set_point: v_set,

@@ -2,6 +2,14 @@
 
 use crate::model::PlantOutputs;
 
+/// Elevation of the kite top B in the x_W z_W plane, atan2(z_W, x_W) [rad]: the elevation β
+/// for a kite downwind of the winch at zero azimuth, and past 90° once the kite has crossed
+/// over the winch (the paper's overshoot, Fig. 21), which the spherical elevation
+/// atan2(z, √(x² + y²)) cannot show.
+pub fn plane_elevation(y: &PlantOutputs) -> f64 {
+    y.kite_position.z.atan2(y.kite_position.x)
+}
+
 /// Metrics of a launch or landing; the release metrics are `None` without a release.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Metrics {
@@ -13,7 +21,8 @@ pub struct Metrics {
     pub peak_tether_force: f64,
     /// Largest kite-drone link force [N].
     pub peak_link_force: f64,
-    /// Largest elevation of the kite top B [rad].
+    /// Largest elevation of the kite top B in the x_W z_W plane, atan2(z, x) [rad]: past 90°
+    /// when the kite is upwind of the winch (an overshoot; [`plane_elevation`]).
     pub max_elevation: f64,
     /// Time the drone's thrust was at its limit [s].
     pub saturation_time: f64,
@@ -55,7 +64,7 @@ impl Metrics {
     pub fn observe(&mut self, y: &PlantOutputs, lowest: f64) {
         self.peak_tether_force = self.peak_tether_force.max(y.tether_force);
         self.peak_link_force = self.peak_link_force.max(y.link_tension);
-        self.max_elevation = self.max_elevation.max(y.elevation);
+        self.max_elevation = self.max_elevation.max(plane_elevation(y));
         self.min_clearance = self.min_clearance.min(lowest);
         self.final_altitude = y.kite_position.z;
         self.final_tether_length = y.tether_length;

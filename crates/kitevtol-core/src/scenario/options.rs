@@ -11,6 +11,7 @@ use crate::control::{
 };
 use crate::error::{Error, Result, check_positive, check_range};
 use crate::integrate::IntegratorOptions;
+use crate::sim::check_sampling;
 
 /// Options of one scenario run; serde with defaults and unknown fields refused.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -245,21 +246,7 @@ impl ScenarioOptions {
 
     fn check_common(&self) -> Result<()> {
         check_positive("control_rate", self.control_rate, 1000.0)?;
-        check_positive("output_rate", self.output_rate, self.control_rate)?;
-        let ratio = self.control_rate / self.output_rate;
-        if (ratio - ratio.round()).abs() > 1e-9 * ratio {
-            return Err(Error::config(
-                "output_rate",
-                self.output_rate,
-                format!("a divisor of control_rate = {}", self.control_rate),
-            ));
-        }
-        if let Some(n) = self.segments {
-            let (lo, hi) = crate::model::state::SEGMENTS_RANGE;
-            if !(lo..=hi).contains(&n) {
-                return Err(Error::config("segments", n, format!("in [{lo}, {hi}]")));
-            }
-        }
+        check_sampling(self.control_rate, self.output_rate, self.segments)?;
         check_positive("tether_force_limit", self.tether_force_limit, 1e6)?;
         check_positive("link_force_limit", self.link_force_limit, 1e6)?;
         self.heading.validate()?;

@@ -5,7 +5,7 @@
 
 use std::time::Instant;
 
-use super::metrics::Metrics;
+use super::metrics::{Metrics, plane_elevation};
 use super::mission::{DRONE_ON_GROUND, Mission, Start};
 use super::options::{Resolved, ScenarioOptions};
 use super::phase::Phase;
@@ -174,7 +174,8 @@ pub fn run_scenario_observed(
             series.push(t, phases.len() - 1, &integrator.x()[..npos], &y, &commands);
         }
         integrator.inputs_changed();
-        let stop = match integrator.advance_to(&plant, (k + 1) as f64 * dt, &mut events) {
+        let t_next = ((k + 1) as f64 * dt).min(r.time_limit);
+        let stop = match integrator.advance_to(&plant, t_next, &mut events) {
             Ok(stop) => stop,
             Err(Error::Simulation { t, reason }) => break failed(t, reason),
             Err(other) => return Err(other),
@@ -253,7 +254,7 @@ pub fn run_scenario_observed(
         metrics,
         phases,
         series,
-        point_names: lay.names(),
+        point_names: (0..lay.points()).map(|i| lay.point_name(i)).collect(),
         segments,
         path,
         path_origin,
@@ -284,7 +285,7 @@ fn hopeless(
         metrics: Metrics::new(plant.params.battery_energy),
         phases: Vec::new(),
         series: Series::default(),
-        point_names: lay.names(),
+        point_names: (0..lay.points()).map(|i| lay.point_name(i)).collect(),
         segments: lay.segments,
         path: None,
         path_origin: Vector3::zeros(),
@@ -326,12 +327,14 @@ fn check(
             format!("the kite is on the ground ({lowest:.3} m)"),
         );
     }
-    if mission.overshoot_counts() && y.elevation > std::f64::consts::FRAC_PI_2 {
+    let beta = plane_elevation(y);
+    if mission.overshoot_counts() && beta > std::f64::consts::FRAC_PI_2 {
         return fail(
             Failure::Overshoot,
             format!(
-                "the kite overshot the ground station (elevation {:.1}° > 90°)",
-                y.elevation.to_degrees()
+                "the kite overshot the ground station (elevation {:.1}° > 90° in the x_W z_W \
+                 plane)",
+                beta.to_degrees()
             ),
         );
     }

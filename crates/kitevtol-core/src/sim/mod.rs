@@ -48,6 +48,31 @@ pub fn hover_tether_length(hover_height: f64) -> f64 {
 /// Elevation of the KCU at the start of the hover case [rad] (60°).
 pub const HOVER_ELEVATION: f64 = std::f64::consts::FRAC_PI_3;
 
+/// Checks the output rate [Hz] against the control rate [Hz] (a divisor of it) and the
+/// tether segments (within the plant's range); the control rate is checked by the caller.
+pub(crate) fn check_sampling(
+    control_rate: f64,
+    output_rate: f64,
+    segments: Option<usize>,
+) -> Result<()> {
+    check_positive("output_rate", output_rate, control_rate)?;
+    let ratio = control_rate / output_rate;
+    if (ratio - ratio.round()).abs() > 1e-9 * ratio {
+        return Err(Error::config(
+            "output_rate",
+            output_rate,
+            format!("a divisor of control_rate = {control_rate}"),
+        ));
+    }
+    if let Some(n) = segments {
+        let (lo, hi) = crate::model::state::SEGMENTS_RANGE;
+        if !(lo..=hi).contains(&n) {
+            return Err(Error::config("segments", n, format!("in [{lo}, {hi}]")));
+        }
+    }
+    Ok(())
+}
+
 /// Options of one run (serde with defaults; [`SimOptions::validate`] names bad fields).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -150,21 +175,7 @@ impl SimOptions {
                 ),
             ));
         }
-        check_positive("output_rate", self.output_rate, self.control_rate)?;
-        let ratio = self.control_rate / self.output_rate;
-        if (ratio - ratio.round()).abs() > 1e-9 * ratio {
-            return Err(Error::config(
-                "output_rate",
-                self.output_rate,
-                format!("a divisor of control_rate = {}", self.control_rate),
-            ));
-        }
-        if let Some(n) = self.segments {
-            let (lo, hi) = crate::model::state::SEGMENTS_RANGE;
-            if !(lo..=hi).contains(&n) {
-                return Err(Error::config("segments", n, format!("in [{lo}, {hi}]")));
-            }
-        }
+        check_sampling(self.control_rate, self.output_rate, self.segments)?;
         let tether_length = self.tether_length()?;
         check_positive("tether_length", tether_length, 5000.0)?;
         check_range("reel_speed", self.reel_speed, -10.0, 10.0)?;

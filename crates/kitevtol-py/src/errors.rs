@@ -12,6 +12,8 @@
 //! stores the message as the only argument (so `str(e)` is the message) and the fields as
 //! attributes.
 
+use std::time::{Duration, Instant};
+
 use kitevtol_core::Error;
 use pyo3::create_exception;
 use pyo3::exceptions::{PyException, PyKeyboardInterrupt, PyValueError};
@@ -174,9 +176,56 @@ fn build(py: Python<'_>, err: &Error) -> PyResult<PyErr> {
     Ok(PyErr::from_value(instance))
 }
 
+/// Longest wall time between two looks at Python's pending signals during a long run.
+pub const SIGNAL_CHECK_INTERVAL: Duration = Duration::from_millis(20);
+
+/// Runs a long computation without the GIL. `work` gets an observer to call with the
+/// simulated time [s] after each step of its own; at most every [`SIGNAL_CHECK_INTERVAL`] of
+/// wall time the observer re-attaches, calls `progress(t)` if given and lets Python run its
+/// signal handlers. An exception from either (KeyboardInterrupt for Ctrl-C) stops the work
+/// (the observer returns `false`, the work returns [`Error::Interrupted`]) and is raised as
+/// itself; any other error is converted.
+pub fn detached_observed<T: Send>(
+    py: Python<'_>,
+    progress: Option<&Py<PyAny>>,
+    work: impl Send + FnOnce(&mut dyn FnMut(f64) -> bool) -> kitevtol_core::Result<T>,
+) -> PyResult<T> {
+    let mut stop: Option<PyErr> = None;
+    let outcome = py.detach(|| {
+        let mut last_check = Instant::now();
+        let mut observer = |t: f64| {
+            if last_check.elapsed() < SIGNAL_CHECK_INTERVAL {
+                return true;
+            }
+            last_check = Instant::now();
+            let polled = Python::attach(|py| {
+                if let Some(callback) = progress {
+                    callback.call1(py, (t,))?;
+                }
+                py.check_signals()
+            });
+            match polled {
+                Ok(()) => true,
+                Err(e) => {
+                    stop = Some(e);
+                    false
+                }
+            }
+        };
+        work(&mut observer)
+    });
+    match outcome {
+        Ok(value) => Ok(value),
+        Err(Error::Interrupted { t }) => Err(stop
+            .take()
+            .unwrap_or_else(|| to_py(Error::Interrupted { t }))),
+        Err(e) => Err(to_py(e)),
+    }
+}
+
 /// Runs `work` without the GIL (inputs must already be Rust values) and converts its error.
 /// For calls that end in well under a second; a long run polls for Ctrl-C instead
-/// (`crate::sim`).
+/// ([`detached_observed`]).
 pub fn detached<T: Send>(
     py: Python<'_>,
     work: impl Send + FnOnce() -> kitevtol_core::Result<T>,

@@ -3,17 +3,13 @@
 //! the phases, the planned path and metadata out.
 //!
 //! As for `simulate` (`crate::sim`) the run holds no GIL; between control samples it
-//! re-attaches at most every [`SIGNAL_CHECK_INTERVAL`] of wall time to call the optional
+//! re-attaches at most every `SIGNAL_CHECK_INTERVAL` of wall time to call the optional
 //! `progress(t)` callable (simulated time [s]) and to let Python run its signal handlers:
 //! Ctrl-C stops the run and raises `KeyboardInterrupt`, an exception raised by `progress`
 //! stops it and propagates. The recorded columns move into numpy arrays without copies.
 
-use std::time::Instant;
-
 use crate::config::parse;
-use crate::errors::to_py;
-use crate::sim::SIGNAL_CHECK_INTERVAL;
-use kitevtol_core::Error;
+use crate::errors::{detached_observed, to_py};
 use kitevtol_core::scenario::{
     Resolved, Scenario, ScenarioOptions, ScenarioResult, Series, run_scenario_observed,
 };
@@ -107,40 +103,9 @@ pub fn run_scenario<'py>(
     let config = parse(config_json)?;
     let scenario = Scenario::from_name(scenario).map_err(to_py)?;
     let options = ScenarioOptions::from_json_str(scenario, options_json).map_err(to_py)?;
-    let mut stop: Option<PyErr> = None;
-    let outcome = py.detach(|| {
-        let mut last_check = Instant::now();
-        let mut observer = |t: f64| {
-            if last_check.elapsed() < SIGNAL_CHECK_INTERVAL {
-                return true;
-            }
-            last_check = Instant::now();
-            let polled = Python::attach(|py| {
-                if let Some(callback) = &progress {
-                    callback.call1(py, (t,))?;
-                }
-                py.check_signals()
-            });
-            match polled {
-                Ok(()) => true,
-                Err(e) => {
-                    stop = Some(e);
-                    false
-                }
-            }
-        };
-        run_scenario_observed(&config, scenario, &options, &mut observer)
-    });
-    let result = match outcome {
-        Ok(r) => r,
-        // The handler's or the callback's own exception (KeyboardInterrupt for Ctrl-C).
-        Err(Error::Interrupted { .. }) if stop.is_some() => {
-            return Err(stop
-                .take()
-                .unwrap_or_else(|| to_py(Error::Interrupted { t: 0.0 })));
-        }
-        Err(e) => return Err(to_py(e)),
-    };
+    let result = detached_observed(py, progress.as_ref(), |observer| {
+        run_scenario_observed(&config, scenario, &options, observer)
+    })?;
     convert(py, result)
 }
 

@@ -2,23 +2,17 @@
 //! numpy arrays and metadata (with the run's outcome: why and when it ended) out.
 //!
 //! The run holds no GIL. Between control samples it re-attaches at most every
-//! [`SIGNAL_CHECK_INTERVAL`] of wall time to let Python run its signal handlers
+//! `SIGNAL_CHECK_INTERVAL` of wall time to let Python run its signal handlers
 //! (`Python::check_signals`): Ctrl-C stops the run within that interval plus one control
 //! sample and raises `KeyboardInterrupt` (or whatever the SIGINT handler raised). The
 //! recorded columns move into numpy arrays without copies (`IntoPyArray` on the owned vectors).
 
-use std::time::{Duration, Instant};
-
 use crate::config::parse;
-use crate::errors::to_py;
-use kitevtol_core::Error;
+use crate::errors::{detached_observed, to_py};
 use kitevtol_core::sim::{Record, SimOptions, simulate_observed};
 use numpy::{IntoPyArray, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-
-/// Longest wall time between two looks at Python's pending signals during a run.
-pub const SIGNAL_CHECK_INTERVAL: Duration = Duration::from_millis(20);
 
 /// The default options (`SimOptions::default()`) as JSON text: the defaults of
 /// `kitevtol.SimOptions`.
@@ -46,34 +40,9 @@ pub fn simulate<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let config = parse(config_json)?;
     let options = SimOptions::from_json_str(options_json).map_err(to_py)?;
-    let mut signal: Option<PyErr> = None;
-    let outcome = py.detach(|| {
-        let mut last_check = Instant::now();
-        let mut observer = |_t: f64| {
-            if last_check.elapsed() < SIGNAL_CHECK_INTERVAL {
-                return true;
-            }
-            last_check = Instant::now();
-            match Python::attach(|py| py.check_signals()) {
-                Ok(()) => true,
-                Err(e) => {
-                    signal = Some(e);
-                    false
-                }
-            }
-        };
-        simulate_observed(&config, &options, &mut observer)
-    });
-    let result = match outcome {
-        Ok(r) => r,
-        // The handler's own exception (KeyboardInterrupt for the default SIGINT handler).
-        Err(Error::Interrupted { .. }) if signal.is_some() => {
-            return Err(signal
-                .take()
-                .unwrap_or_else(|| to_py(Error::Interrupted { t: 0.0 })));
-        }
-        Err(e) => return Err(to_py(e)),
-    };
+    let result = detached_observed(py, None, |observer| {
+        simulate_observed(&config, &options, observer)
+    })?;
     let out = PyDict::new(py);
     let n_t = result.record.len();
     let points = result.point_names.len();

@@ -277,15 +277,7 @@ mod tests {
     /// J_w = 7.842 kg m², ν_w = 0.798 N m s, 646 N m).
     fn drum() -> WinchModel {
         let p = PlantParams::new(&SystemConfig::default(), 6, PlantOptions::default()).unwrap();
-        WinchModel {
-            radius: p.drum_radius,
-            inertia: p.winch_inertia,
-            friction: p.winch_friction,
-            max_torque: p.winch_max_torque,
-            max_omega: p.winch_max_omega,
-            max_alpha: p.winch_max_alpha,
-            speed_gain: p.options.winch_speed_gain,
-        }
+        WinchModel::new(&p)
     }
 
     /// Runs the drum ω̇ = (r_w F − ν ω + M_c)/J (eq. 22) under the controller at 50 Hz with

@@ -96,15 +96,7 @@ pub struct Plant<W: Wind> {
 impl<W: Wind> Plant<W> {
     /// A plant with default inputs and no mast.
     pub fn new(params: PlantParams, wind: W) -> Self {
-        let winch = WinchModel {
-            radius: params.drum_radius,
-            inertia: params.winch_inertia,
-            friction: params.winch_friction,
-            max_torque: params.winch_max_torque,
-            max_omega: params.winch_max_omega,
-            max_alpha: params.winch_max_alpha,
-            speed_gain: params.options.winch_speed_gain,
-        };
+        let winch = WinchModel::new(&params);
         let coloring = Coloring::new(&params.layout);
         Self {
             params,

@@ -8,6 +8,8 @@
 //! [`WinchInput::DriveSpeed`], for plant-level tests and for holding the drum while an
 //! initial state is solved; the simulator's cases and scenarios do not use it.
 
+use super::params::PlantParams;
+
 /// What drives the winch.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum WinchInput {
@@ -48,6 +50,19 @@ pub struct WinchModel {
 }
 
 impl WinchModel {
+    /// The drum-side winch of the plant parameters `p` (eq. 22 and the drive's limits).
+    pub fn new(p: &PlantParams) -> Self {
+        Self {
+            radius: p.drum_radius,
+            inertia: p.winch_inertia,
+            friction: p.winch_friction,
+            max_torque: p.winch_max_torque,
+            max_omega: p.winch_max_omega,
+            max_alpha: p.winch_max_alpha,
+            speed_gain: p.options.winch_speed_gain,
+        }
+    }
+
     /// The torque M_c [N m] that `input` applies at drum speed `omega` and tether force
     /// `tension` [N] (after limits).
     #[inline]

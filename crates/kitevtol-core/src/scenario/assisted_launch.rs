@@ -261,8 +261,4 @@ impl Mission for AssistedLaunch {
     fn release(&self) -> Option<(f64, f64)> {
         self.release
     }
-
-    fn ends_at_min_length(&self) -> bool {
-        false
-    }
 }

@@ -103,18 +103,6 @@ impl Mission for Landing {
         None
     }
 
-    fn overshoot_counts(&self) -> bool {
-        true
-    }
-
-    fn drone_may_touch_ground(&self) -> bool {
-        true
-    }
-
-    fn release(&self) -> Option<(f64, f64)> {
-        None
-    }
-
     fn ends_at_min_length(&self) -> bool {
         true
     }

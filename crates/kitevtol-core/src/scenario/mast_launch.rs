@@ -104,20 +104,4 @@ impl Mission for MastLaunch {
             )
         })
     }
-
-    fn overshoot_counts(&self) -> bool {
-        true
-    }
-
-    fn drone_may_touch_ground(&self) -> bool {
-        true
-    }
-
-    fn release(&self) -> Option<(f64, f64)> {
-        None
-    }
-
-    fn ends_at_min_length(&self) -> bool {
-        false
-    }
 }

@@ -22,14 +22,24 @@ pub(super) trait Mission {
     /// Called with the outputs at the end of each sample: the goal's message once reached.
     fn goal(&mut self, t: f64, y: &PlantOutputs) -> Option<String>;
     /// Whether an elevation past 90° fails the run now (not while the drone tows the kite
-    /// up from above the winch).
-    fn overshoot_counts(&self) -> bool;
-    /// Whether the drone may be on the ground now (before lift-off and after landing).
-    fn drone_may_touch_ground(&self) -> bool;
-    /// Time [s] and kite altitude [m] of the release, once it happened.
-    fn release(&self) -> Option<(f64, f64)>;
+    /// up from above the winch); always, unless the mission says otherwise.
+    fn overshoot_counts(&self) -> bool {
+        true
+    }
+    /// Whether the drone may be on the ground now (before lift-off and after landing);
+    /// always for a mission that does not fly it.
+    fn drone_may_touch_ground(&self) -> bool {
+        true
+    }
+    /// Time [s] and kite altitude [m] of the release, once it happened (none without a
+    /// drone).
+    fn release(&self) -> Option<(f64, f64)> {
+        None
+    }
     /// Whether reaching the minimal tether length is the goal (the landing).
-    fn ends_at_min_length(&self) -> bool;
+    fn ends_at_min_length(&self) -> bool {
+        false
+    }
 }
 
 /// The start of a scenario: the state, the mast if the kite starts on one, and the mission.

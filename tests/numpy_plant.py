@@ -63,7 +63,8 @@ class NumpyPlant:
         masses = np.array([self.mu * L] * (n - 1) + [self.kcu_mass + self.mu * L / 2] + self.kite_masses + [self.m_drone])
         F = masses[:, None] * np.array([0.0, 0.0, -self.g])
         # Tether: segment j from point j−1 (origin for j = 0) to j; a rope with a toe of
-        # width δ = w L (docs/model.md): k ε²/(2δ) + c ε̇ ε/δ inside, k (ε − δ/2) + c ε̇ beyond.
+        # width δ = w L (docs/model.md): k ε²/(2δ) + c ε̇ s(ε/δ) inside with s(r) = r²(3 − 2r),
+        # k (ε − δ/2) + c ε̇ beyond.
         k_t, c_t, delta = self.ea / L, self.damp / L, self.toe * L
         winch_tension = 0.0
         for j in range(n):
@@ -76,7 +77,8 @@ class NumpyPlant:
             if eps <= 0:
                 T = 0.0
             elif eps < delta:
-                T = max((0.5 * k_t * eps + c_t * rate) * eps / delta, 0.0)
+                r = eps / delta
+                T = max(0.5 * k_t * eps * r + c_t * rate * r * r * (3.0 - 2.0 * r), 0.0)
             else:
                 T = max(k_t * (eps - 0.5 * delta) + c_t * rate, 0.0)
             half = np.zeros(3)

@@ -4,11 +4,13 @@
 //! cannot push, so a slack segment carries no force at all (the published code keeps 10 %
 //! stiffness in compression), and damping never pushes either (the tension is floored at
 //! zero). A rope's tension rises from zero through a C¹ **toe** of strain width w (choice:
-//! `tether.toe_strain`, 0.1 %): over 0 < ε < δ = w L the tension is k ε²/(2δ) + c ε̇ ε/δ,
-//! beyond it k (ε − δ/2) + c ε̇. The elastic tension and its slope are continuous, and the
-//! damping ramps in with ε/δ (as the link's μ of eq. 19), so the stiff integrator's Jacobian
-//! does not jump between k and 0 where a segment goes slack (with the sharp law a slack,
-//! hanging tether chatters there). The toe ends at T = ½ EA w (307 N by default) whatever
+//! `tether.toe_strain`, 0.1 %): over 0 < ε < δ = w L the tension is k ε²/(2δ) + c ε̇ s(ε/δ)
+//! with the smoothstep s(r) = r²(3 − 2r), beyond it k (ε − δ/2) + c ε̇. The tension and its
+//! slopes ∂T/∂ε, ∂T/∂ε̇ are continuous at both ends of the toe, so the stiff integrator's
+//! Jacobian does not jump between k and 0 where a segment goes slack (with the sharp law a
+//! slack, hanging tether chatters there), nor by c ε̇/δ where the damping comes in (with a
+//! linear ramp ε/δ it did: on a 0.33 m segment closing at 1 m/s, 4·10⁶ N/m against
+//! k = 1.8·10⁶ N/m). The toe ends at T = ½ EA w (307 N by default) whatever
 //! the segment length; beyond it each segment is δ/2 longer than with the sharp law. w = 0
 //! gives the sharp law k ε + c ε̇ for ε > 0. The stiffness follows the rest length,
 //! k = EA/L, c = damping/L.
@@ -77,10 +79,12 @@ pub fn spring_tension(
         SpringLaw::Rope { .. } if strain <= 0.0 => (0.0, 0.0, 0.0),
         SpringLaw::Rope { toe } if strain < toe => {
             let r = strain / toe;
+            let ramp = r * r * (3.0 - 2.0 * r);
+            let ramp_slope = 6.0 * r * (1.0 - r) / toe;
             (
-                0.5 * k * strain * r + c * rate * r,
-                k * r + c * rate / toe,
-                c * r,
+                0.5 * k * strain * r + c * rate * ramp,
+                k * r + c * rate * ramp_slope,
+                c * ramp,
             )
         }
         SpringLaw::Rope { toe } => (k * (strain - 0.5 * toe) + c * rate, k, c),
@@ -167,11 +171,14 @@ mod tests {
         // Continuous where it goes slack and where the toe ends.
         assert_eq!(at(0.0, 0.01).tension, 0.0);
         assert!(at(1e-12, 0.01).tension < 1e-6);
-        // The elastic slope is continuous there; the damping's ramp c ε̇ ε/δ only in value.
-        let (below, above) = (at(toe * (1.0 - 1e-9), 0.01), at(toe * (1.0 + 1e-9), 0.01));
-        assert!((below.tension - above.tension).abs() < 1e-3);
-        let (below, above) = (at(toe * (1.0 - 1e-9), 0.0), at(toe * (1.0 + 1e-9), 0.0));
-        assert!((below.dt_dstrain - above.dt_dstrain).abs() < 1e-6 * k);
+        // Both slopes are continuous at both ends of the toe, with the damping moving
+        // (ε̇ = 0.01 m/s: c ε̇/δ = 1.9e4 N/m, what a linear ramp of the damping would jump by).
+        for (lo, hi) in [(-1e-12, 1e-12), (toe * (1.0 - 1e-9), toe * (1.0 + 1e-9))] {
+            let (below, above) = (at(lo, 0.01), at(hi, 0.01));
+            assert!((below.tension - above.tension).abs() < 1e-3);
+            assert!((below.dt_dstrain - above.dt_dstrain).abs() < 1e-5 * k);
+            assert!((below.dt_drate - above.dt_drate).abs() < 1e-6 * c);
+        }
         // Beyond the toe: the linear law shifted by δ/2.
         let s = at(3e-3, 0.02);
         assert!((s.tension - (k * (3e-3 - 0.5 * toe) + c * 0.02)).abs() < 1e-9);

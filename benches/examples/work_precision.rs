@@ -8,7 +8,8 @@
 //!   launch: the default assisted launch (`run_scenario`, 20 Hz control, 10 Hz output);
 //! - T the simulated seconds (the launch's time limit);
 //! - REPEAT the runs per setting (the wall time is the best of them);
-//! - REF and each SPEC a setting `method,rtol,jacobian_max_age` (rtol = atol); REF = none runs
+//! - REF and each SPEC a setting `method,rtol,jacobian_max_age[,filtered]` (rtol = atol;
+//!   `filtered` sets `filter_error`); REF = none runs
 //!   the settings without a reference (for instruction counts under callgrind: with no SPEC
 //!   the program only builds the problem, whose count is then subtracted).
 //!
@@ -44,8 +45,8 @@ struct Trace {
 fn parse(spec: &str) -> (String, IntegratorOptions) {
     let p: Vec<&str> = spec.split(',').collect();
     assert!(
-        p.len() == 3,
-        "SPEC is method,rtol,jacobian_max_age: {spec:?}"
+        p.len() == 3 || (p.len() == 4 && p[3] == "filtered"),
+        "SPEC is method,rtol,jacobian_max_age[,filtered]: {spec:?}"
     );
     let method = Method::from_name(p[0]).unwrap_or_else(|e| panic!("{e}"));
     let tol: f64 = p[1].parse().expect("rtol");
@@ -55,10 +56,16 @@ fn parse(spec: &str) -> (String, IntegratorOptions) {
         rtol: tol,
         atol: tol,
         jacobian_max_age: age,
+        filter_error: p.len() == 4,
         max_steps: u64::MAX,
         ..IntegratorOptions::default()
     };
-    (p[0].to_string(), o)
+    let name = if o.filter_error {
+        format!("{}+filter", p[0])
+    } else {
+        p[0].to_string()
+    };
+    (name, o)
 }
 
 fn run(problem: &mut Problem, o: &IntegratorOptions, t_end: f64) -> Result<Trace, String> {

@@ -101,6 +101,12 @@ pub struct IntegratorOptions {
     pub jacobian_max_age: u32,
     /// Time tolerance of event location [s], > 0.
     pub event_tol: f64,
+    /// Rosenbrock-W only: measure the filtered error estimate (I − γhW)⁻¹·err instead of err
+    /// (Shampine 1980; RADAU5 filters its estimate the same way, Hairer and Wanner II, IV.8).
+    /// The filter leaves the slow components' estimate as it is and damps that of the stiff
+    /// modes, which the method itself damps (R(−∞) = 0) but whose raw estimate does not
+    /// vanish when the embedded method is not L-stable. Costs one stage solve per step.
+    pub filter_error: bool,
 }
 
 impl Default for IntegratorOptions {
@@ -116,6 +122,7 @@ impl Default for IntegratorOptions {
             max_steps: 10_000_000,
             jacobian_max_age: 50,
             event_tol: 1e-12,
+            filter_error: false,
         }
     }
 }

@@ -6,8 +6,9 @@
 //! other methods need W = ∂f/∂x and ∂f/∂t for their order, and reuse W only as far as
 //! `jacobian_max_age` allows (1 = a fresh Jacobian every step). The LU is reused while h is
 //! unchanged (small changes of h proposed by the controller are ignored, see [`KEEP_H`]).
-//! W is refreshed after a rejected step, after `jacobian_max_age` accepted steps and after a
-//! reset of the state (not when only the inputs change: that costs one RHS call).
+//! W is refreshed after a rejected step, after `jacobian_max_age` accepted steps, after a
+//! reset of the state (not when only the inputs change: that costs one RHS call), and when a
+//! new h needs a new LU anyway and W is [`REFRESH_WITH_LU`] steps old.
 //! Dense output: cubic Hermite through (x_n, f_n) and (x_{n+1}, f_{n+1}), where f_{n+1} is the first stage of the next step.
 //! f_{n+1} is computed lazily: by the next step, or by [`RosenbrockW::ensure_dense`] when the
 //! dense output is wanted. A caller that changes the inputs at t_{n+1} (a control sample) and
@@ -26,6 +27,14 @@ use crate::error::{Error, Result};
 /// W by ε/(γh)·I (the order is kept), but measured on the stiff chain a 20 % window doubled
 /// the steps through rejections: keep it at rounding level.
 pub const LU_REUSE: f64 = 1e-6;
+
+/// Age (accepted steps) from which W is refreshed when a new step size needs a new LU anyway.
+/// A fresher W lets the following steps grow, but the plant's Jacobian costs about twice an
+/// LU (92 k against 43 k instructions, docs/performance.md). Instructions under callgrind,
+/// default assisted launch / 100 s parked / reel-out (`benches/examples/work_precision.rs`):
+/// never 1 934 M / 466 M / 391 M; age ≥ 1: 1 971 / 473 / 386; ≥ 5: 1 786 / 459 / 383;
+/// ≥ 10: 1 746 / 456 / 381; ≥ 20: 1 804 M on the launch.
+pub const REFRESH_WITH_LU: u32 = 10;
 
 /// The controller's proposal is ignored (h kept, LU reused) when it would change the step by
 /// a factor in [KEEP_LOW, KEEP_H] (RADAU5 keeps h for [1, 1.2], Hairer and Wanner II, IV.8).
@@ -58,6 +67,8 @@ pub(crate) struct RosenbrockW {
     /// Accepted steps since the Jacobian was computed; `None` = no valid Jacobian.
     jac_age: Option<u32>,
     jac_max_age: u32,
+    /// Measure (I − γhW)⁻¹·err ([`IntegratorOptions::filter_error`]).
+    filter_error: bool,
     /// I/(γh) − W, factored; `None` until the first step tells the system's structure.
     stage: Option<StageMatrix>,
     u: Vec<f64>,
@@ -98,6 +109,7 @@ impl RosenbrockW {
             ft: vec![0.0; if tab.w_method { 0 } else { n }],
             jac_age: None,
             jac_max_age: o.jacobian_max_age,
+            filter_error: o.filter_error,
             stage: None,
             u: vec![0.0; s * n],
             xs: vec![0.0; n],
@@ -224,6 +236,9 @@ impl RosenbrockW {
             let (h, lands) = self.c.step_size(t_stop, self.tab.name)?;
             let lu_h = self.lu_h();
             if lu_h == 0.0 || (h / lu_h - 1.0).abs() > LU_REUSE {
+                if self.jac_age.is_some_and(|age| age >= REFRESH_WITH_LU) {
+                    self.refresh_jacobian(sys);
+                }
                 self.factor(h)?;
             }
             let d = 1.0 / (self.tab.gamma * self.lu_h());
@@ -287,6 +302,13 @@ impl RosenbrockW {
                 }
                 self.finish(h, lands, t_stop, 1.0);
                 return Ok(());
+            }
+            if finite && self.filter_error {
+                // (I − γhW)⁻¹ = d·(dI − W)⁻¹ with d = 1/(γh).
+                if let Some(st) = &mut self.stage {
+                    st.solve(&mut self.err, d);
+                }
+                self.err.iter_mut().for_each(|e| *e *= d);
             }
             let errn = if finite {
                 error_norm(&self.err, &self.c.x, &self.x_new, self.c.rtol, self.c.atol)

@@ -195,3 +195,50 @@ fn second_order_reduction_gives_the_same_trajectory() {
         "{diff}, {na} vs {nb}"
     );
 }
+
+/// Prothero-Robinson problem y' = λ (y − sin t) + cos t, λ = −1e6, y(0) = 1:
+/// y(t) = e^{λt} + sin t (a transient of a microsecond, then the slow solution).
+struct ProtheroRobinson;
+
+impl kitevtol_core::integrate::OdeSystem for ProtheroRobinson {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
+        dx[0] = -1e6 * (x[0] - t.sin()) + t.cos();
+    }
+}
+
+/// `filter_error` measures (I − γhW)⁻¹·err: on a stiff component, whose raw estimate from
+/// ROS34PW2's embedded method (R̂(−∞) = −0.478) does not vanish where the method itself has
+/// damped it, the filter divides it by 1 + γh·10⁶. Over 10 s at rtol = atol = 1e-6 the
+/// filtered run must take fewer steps (measured: 188 against 331) and both stay within the
+/// tolerance of the exact solution (a damped problem does not accumulate its local errors;
+/// measured 2.2e-7 and 2.5e-10).
+#[test]
+fn filtered_error_estimate_does_not_resolve_the_damped_stiff_mode() {
+    let (t_end, tol): (f64, f64) = (10.0, 1e-6);
+    let exact = t_end.sin() + (-1e6 * t_end).exp();
+    let mut steps = Vec::new();
+    for filter_error in [false, true] {
+        let o = IntegratorOptions {
+            rtol: tol,
+            atol: tol,
+            filter_error,
+            ..IntegratorOptions::with_method(Method::Ros34pw2)
+        };
+        let (x, it) = run(&ProtheroRobinson, &[1.0], t_end, &o);
+        eprintln!(
+            "filter {filter_error}: {:?}, error {:.2e}",
+            it.stats(),
+            (x[0] - exact).abs()
+        );
+        assert!(
+            (x[0] - exact).abs() < tol,
+            "filter {filter_error}: {}",
+            x[0] - exact
+        );
+        steps.push(it.stats().accepted);
+    }
+    assert!(steps[1] < steps[0], "{steps:?}");
+}

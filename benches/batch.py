@@ -9,6 +9,9 @@ speed-up shows it), and the resident memory (VmRSS from /proc/self/status, sampl
 during the batch): at the batch's start, its largest value in the first and the second half
 of the batch, and at the end; a flat batch has the same largest value in both halves (a
 growth per run shows as a larger second half). Then the speed-up of 2 threads over 1.
+With `--rounds N` the thread counts alternate N times (1, 2, 1, 2, …) and the speed-up is
+the median over the rounds of the ratio within each round: on a VM whose host is shared,
+the speed of a core drifts by ±20 % over a minute, more than the speed-up's margin.
 
     python benches/batch.py                                  # 1000 default assisted launches
     python benches/batch.py --runs 40 --scenario mast-launch --json
@@ -22,6 +25,7 @@ from __future__ import annotations
 import argparse
 import json
 import pathlib
+import statistics
 import sys
 import tempfile
 import threading
@@ -92,19 +96,23 @@ def main() -> None:
     parser.add_argument("--runs", type=int, default=1000, help="runs per thread count (seeds 0 … runs-1)")
     parser.add_argument("--scenario", default="assisted-launch", choices=kitevtol.scenario.SCENARIOS)
     parser.add_argument("--threads", default="1,2", help="thread counts, comma-separated")
+    parser.add_argument("--rounds", type=int, default=1, help="alternate the thread counts this many times")
     parser.add_argument("--json", action="store_true", help="print JSON instead of text")
     args = parser.parse_args()
+    counts = [int(t) for t in args.threads.split(",")]
     with tempfile.TemporaryDirectory() as tmp:
         # One short run first: the engine's lazy set-up is not part of the first batch.
         batch.sweep(args.scenario, {"time_limit": [1.0]}, 1, pathlib.Path(tmp) / "warmup.parquet", workers=1, progress=False)
-        rows = [measure(args.scenario, args.runs, int(t), pathlib.Path(tmp)) for t in args.threads.split(",")]
-    speedup = rows[0]["wall_time"] / rows[-1]["wall_time"] if len(rows) > 1 else None
-    report = {"machine": machine(), "scenario": args.scenario, "results": rows, "speedup": speedup}
+        rounds = [[measure(args.scenario, args.runs, t, pathlib.Path(tmp)) for t in counts] for _ in range(max(args.rounds, 1))]
+    rows = [r for rnd in rounds for r in rnd]
+    ratios = [rnd[0]["wall_time"] / rnd[-1]["wall_time"] for rnd in rounds] if len(counts) > 1 else []
+    speedup = statistics.median(ratios) if ratios else None
+    report = {"machine": machine(), "scenario": args.scenario, "results": rows, "speedup": speedup, "speedup_per_round": ratios}
     if args.json:
         print(json.dumps(report, indent=2))
         return
     m = report["machine"]
-    print(f"{args.scenario}, {args.runs} runs per thread count; {m['cpu']}, {m['cores']} logical cores, commit {m['commit']}, {m['date']}")
+    print(f"{args.scenario}, {args.runs} runs per thread count and round; {m['cpu']}, {m['cores']} logical cores, commit {m['commit']}, {m['date']}")
     for r in rows:
         print(
             f"{r['threads']} thread(s): {r['wall_time']:8.1f} s  {r['runs_per_s']:6.2f} runs/s  1000 runs: {r['time_for_1000'] / 60:6.1f} min  "
@@ -114,7 +122,8 @@ def main() -> None:
             f"max 2nd half {r['rss_max_second_half_mib']:.0f}, end {r['rss_end_mib']:.0f}"
         )
     if speedup is not None:
-        print(f"speed-up {rows[0]['threads']} -> {rows[-1]['threads']} threads: {speedup:.2f}x")
+        each = ", ".join(f"{r:.2f}" for r in ratios)
+        print(f"speed-up {counts[0]} -> {counts[-1]} threads: {speedup:.2f}x (median of the rounds: {each})")
 
 
 if __name__ == "__main__":

@@ -39,12 +39,19 @@ DEFAULT = ("ros34pw2", 1e-3, 50)
 TOLS = (1e-2, 3e-3, 1e-3, 3e-4)
 # Method → Jacobian ages: the W-methods reuse W over many steps, Rodas4P and Rodas5P need a
 # fresh one for their order.
-SETTINGS = {"ros34pw2": (50, 5), "ros34prw": (50,), "rodas4p": (1,), "rodas5p": (1,)}
+# `+filter`: the same method accepting on the filtered error estimate (`filter_error`).
+SETTINGS = {"ros34pw2": (50, 5), "ros34pw2+filter": (50,), "ros34prw": (50,), "rodas4p": (1,), "rodas5p": (1,)}
 CASES = {"parked": "(a) parked", "reel": "(b) reel-out 1 m/s", "launch": "(c) assisted launch"}
 
 
+def spec(method: str, tol: float, age: int) -> str:
+    """The example's SPEC `method,rtol,jacobian_max_age[,filtered]`."""
+    base, filtered = method.removesuffix("+filter"), method.endswith("+filter")
+    return f"{base},{tol:g},{age}" + (",filtered" if filtered else "")
+
+
 def specs(tols, settings) -> list[str]:
-    return [f"{m},{t:g},{age}" for m, ages in settings.items() for age in ages for t in tols]
+    return [spec(m, t, age) for m, ages in settings.items() for age in ages for t in tols]
 
 
 def run_example(case: str, t: float, repeat: int, ref: str, spec: list[str]) -> list[dict]:

@@ -4,31 +4,39 @@ use super::{fixed, run, slope};
 use kitevtol_core::integrate::test_problems::{ForcedDecay, Oscillator};
 use kitevtol_core::integrate::{IntegratorOptions, Method, OdeSystem};
 
-fn order_on_forced_decay(method: Method, hs: &[f64]) -> f64 {
+/// Slope of the global error against h on the forced decay, with the options `options(h)`.
+fn order_on_forced_decay(options: impl Fn(f64) -> IntegratorOptions, hs: &[f64]) -> f64 {
     let errs: Vec<f64> = hs
         .iter()
         .map(|&h| {
-            let (x, _) = run(&ForcedDecay, &[1.0], 4.0, &fixed(method, h));
+            let (x, _) = run(&ForcedDecay, &[1.0], 4.0, &options(h));
             (x[0] - ForcedDecay::exact(1.0, 4.0)).abs()
         })
         .collect();
     let p = slope(hs, &errs);
-    eprintln!("{method:?}: errors {errs:?} slope {p:.3}");
+    eprintln!(
+        "{:?} forced decay: errors {errs:?} slope {p:.3}",
+        options(hs[0]).method
+    );
     p
 }
 
-fn order_on_oscillator(method: Method, hs: &[f64]) -> f64 {
+/// Slope of the global error against h on the oscillator, with the options `options(h)`.
+fn order_on_oscillator(options: impl Fn(f64) -> IntegratorOptions, hs: &[f64]) -> f64 {
     let osc = Oscillator { omega: 2.0 };
     let errs: Vec<f64> = hs
         .iter()
         .map(|&h| {
-            let (x, _) = run(&osc, &[1.0, 0.0], 5.0, &fixed(method, h));
+            let (x, _) = run(&osc, &[1.0, 0.0], 5.0, &options(h));
             let e = osc.exact([1.0, 0.0], 5.0);
             (x[0] - e[0]).abs().max((x[1] - e[1]).abs())
         })
         .collect();
     let p = slope(hs, &errs);
-    eprintln!("{method:?} oscillator: errors {errs:?} slope {p:.3}");
+    eprintln!(
+        "{:?} oscillator: errors {errs:?} slope {p:.3}",
+        options(hs[0]).method
+    );
     p
 }
 
@@ -37,15 +45,21 @@ fn order_on_oscillator(method: Method, hs: &[f64]) -> f64 {
 /// pre-asymptotic regime.
 #[test]
 fn fixed_step_errors_converge_at_the_method_order() {
-    let p = order_on_forced_decay(Method::Dopri5, &[0.4, 0.2, 0.1, 0.05]);
+    let p = order_on_forced_decay(|h| fixed(Method::Dopri5, h), &[0.4, 0.2, 0.1, 0.05]);
     assert!((p - 5.0).abs() < 0.3, "dopri5 slope {p}");
-    let p = order_on_oscillator(Method::Dopri5, &[0.1, 0.05, 0.025, 0.0125]);
+    let p = order_on_oscillator(|h| fixed(Method::Dopri5, h), &[0.1, 0.05, 0.025, 0.0125]);
     assert!((p - 5.0).abs() < 0.3, "dopri5 slope {p}");
-    let p = order_on_forced_decay(Method::BogackiShampine3, &[0.2, 0.1, 0.05, 0.025]);
+    let p = order_on_forced_decay(
+        |h| fixed(Method::BogackiShampine3, h),
+        &[0.2, 0.1, 0.05, 0.025],
+    );
     assert!((p - 3.0).abs() < 0.3, "bs3 slope {p}");
-    let p = order_on_forced_decay(Method::Ros34pw2, &[0.2, 0.1, 0.05, 0.025]);
+    let p = order_on_forced_decay(|h| fixed(Method::Ros34pw2, h), &[0.2, 0.1, 0.05, 0.025]);
     assert!((p - 3.0).abs() < 0.3, "ros34pw2 slope {p}");
-    let p = order_on_oscillator(Method::Ros34pw2, &[0.05, 0.025, 0.0125, 0.00625]);
+    let p = order_on_oscillator(
+        |h| fixed(Method::Ros34pw2, h),
+        &[0.05, 0.025, 0.0125, 0.00625],
+    );
     assert!((p - 3.0).abs() < 0.3, "ros34pw2 slope {p}");
 }
 
@@ -79,27 +93,9 @@ fn new_rosenbrock_methods_converge_at_their_order() {
             [0.2, 0.1, 0.05, 0.025],
         ),
     ] {
-        let errs: Vec<f64> = hs_decay
-            .iter()
-            .map(|&h| {
-                let (x, _) = run(&ForcedDecay, &[1.0], 4.0, &fresh(method, h));
-                (x[0] - ForcedDecay::exact(1.0, 4.0)).abs()
-            })
-            .collect();
-        let p = slope(&hs_decay, &errs);
-        eprintln!("{method:?} forced decay: errors {errs:?} slope {p:.3}");
+        let p = order_on_forced_decay(|h| fresh(method, h), &hs_decay);
         assert!((p - p_expected).abs() < 0.3, "{method:?} slope {p}");
-        let osc = Oscillator { omega: 2.0 };
-        let errs: Vec<f64> = hs_osc
-            .iter()
-            .map(|&h| {
-                let (x, _) = run(&osc, &[1.0, 0.0], 5.0, &fresh(method, h));
-                let e = osc.exact([1.0, 0.0], 5.0);
-                (x[0] - e[0]).abs().max((x[1] - e[1]).abs())
-            })
-            .collect();
-        let p = slope(&hs_osc, &errs);
-        eprintln!("{method:?} oscillator: errors {errs:?} slope {p:.3}");
+        let p = order_on_oscillator(|h| fresh(method, h), &hs_osc);
         // On a linear constant-coefficient problem only R(z) ≈ e^z matters, which may be
         // accurate beyond the method's order (Rodas5P: slope 5.7 here): at least the order.
         assert!(p > p_expected - 0.3, "{method:?} oscillator slope {p}");

@@ -161,6 +161,9 @@ impl RosenbrockW {
         );
         self.c.stats.rhs_calls += calls;
         self.c.stats.jacobians += 1;
+        if let Some(st) = &mut self.stage {
+            st.set_jacobian(&self.jac);
+        }
         if !self.tab.w_method {
             // f_t ≈ (f(t + δ, x) − f(t, x))/δ; `xs` and `fs` are free between steps.
             let t = self.c.t;

@@ -29,8 +29,19 @@ fn entry(n: usize, nq: usize, jac: &[f64], d: f64, inv_d: f64, r: usize, c: usiz
     if r == c { d - w } else { -w }
 }
 
-/// Marks a zero block of W_vq in [`StageMatrix::wq_at`].
+/// Marks a block of W's velocity rows that the factorisation skips, in [`StageMatrix::w_at`].
 const ZERO_BLOCK: usize = usize::MAX;
+
+/// A 3×3 block (i, j) of W's velocity block rows: W_vv,ij and W_vq,ij.
+#[derive(Debug, Clone)]
+struct WBlock {
+    i: usize,
+    j: usize,
+    wv: Matrix3<f64>,
+    wq: Matrix3<f64>,
+    /// Whether W_vq,ij has a nonzero entry.
+    wq_nonzero: bool,
+}
 
 /// The factored stage matrix.
 #[derive(Debug, Clone)]
@@ -43,16 +54,24 @@ pub(crate) struct StageMatrix {
     block_lu: Option<BlockLu>,
     /// Whether the last factorisation is the block one.
     pub blocked: bool,
+    /// The blocks of W's velocity block rows that the factorisation needs, in row-major
+    /// order, from [`set_jacobian`](Self::set_jacobian): every diagonal one and every other
+    /// one where W_vv or W_vq is nonzero. A W is factored for several step sizes; its
+    /// structure is read once.
+    w_blocks: Vec<WBlock>,
+    /// Where block (i, j) is in `w_blocks`, on the nb × nb grid ([`ZERO_BLOCK`] = zero).
+    w_at: Vec<usize>,
     /// The nonzero 3×3 blocks (i, j) of W[n_q.., ..n_q] / d in the block rows.
     wq_blocks: Vec<(usize, usize, Matrix3<f64>)>,
-    /// Where block (i, j) is in `wq_blocks`, on the nb × nb grid ([`ZERO_BLOCK`] = zero), for
-    /// the block factorisation.
-    wq_at: Vec<usize>,
-    /// The scalar rows (from 3 nb on) of W[n_q.., ..n_q] / d, row-major ((n − n_q − 3 nb) × n_q).
+    /// The scalar rows (from 3 nb on) of W[n_q.., ..n_q], row-major ((n − n_q − 3 nb) × n_q).
+    wq_raw_rows: Vec<f64>,
+    /// The same divided by d.
     wq_rows: Vec<f64>,
     /// Columns [lo, hi) of each scalar row outside which it is exactly zero (a mechanical W
     /// is sparse: a position moves the forces of its neighbours only).
     wq_range: Vec<(usize, usize)>,
+    /// Whether `w_blocks` and `wq_raw_rows` hold the W given to `factor`.
+    structure_set: bool,
     rq: Vec<f64>,
     /// The step the factorisation was built for; 0 = none.
     pub h: f64,
@@ -71,21 +90,66 @@ impl StageMatrix {
             lu: DenseLu::with_border(m, n - 2 * nq),
             block_lu: (nb > 0).then(|| BlockLu::new(nb, scalar_rows)),
             blocked: false,
+            w_blocks: Vec::with_capacity(nb * nb),
+            w_at: vec![ZERO_BLOCK; nb * nb],
             wq_blocks: Vec::with_capacity(nb * nb),
-            wq_at: vec![ZERO_BLOCK; nb * nb],
+            wq_raw_rows: vec![0.0; scalar_rows * nq],
             wq_rows: vec![0.0; scalar_rows * nq],
             wq_range: vec![(0, nq); scalar_rows],
+            structure_set: false,
             rq: vec![0.0; nq],
             h: 0.0,
         }
     }
 
-    /// Builds and factors the matrix for W = `jac` (row-major n×n) and d = 1/(γh).
+    /// Reads the block structure of a new W = `jac` (row-major n×n); call it whenever W
+    /// changes, before [`factor`](Self::factor).
+    pub fn set_jacobian(&mut self, jac: &[f64]) {
+        let (n, nq, nb) = (self.n, self.nq, self.nb);
+        self.structure_set = true;
+        self.h = 0.0;
+        if nq == 0 {
+            return;
+        }
+        self.w_blocks.clear();
+        for i in 0..nb {
+            for j in 0..nb {
+                let wv = Matrix3::from_fn(|r, c| jac[(nq + 3 * i + r) * n + nq + 3 * j + c]);
+                let wq = Matrix3::from_fn(|r, c| jac[(nq + 3 * i + r) * n + 3 * j + c]);
+                let wq_nonzero = wq.iter().any(|v| *v != 0.0);
+                self.w_at[i * nb + j] = if i == j || wq_nonzero || wv.iter().any(|v| *v != 0.0) {
+                    self.w_blocks.push(WBlock {
+                        i,
+                        j,
+                        wv,
+                        wq,
+                        wq_nonzero,
+                    });
+                    self.w_blocks.len() - 1
+                } else {
+                    ZERO_BLOCK
+                };
+            }
+        }
+        for ((r, row), range) in self
+            .wq_raw_rows
+            .chunks_exact_mut(nq)
+            .enumerate()
+            .zip(&mut self.wq_range)
+        {
+            row.copy_from_slice(&jac[(nq + 3 * nb + r) * n..(nq + 3 * nb + r) * n + nq]);
+            *range = nonzero_range(row);
+        }
+    }
+
+    /// Builds and factors the matrix for W = `jac` (row-major n×n, as last given to
+    /// [`set_jacobian`](Self::set_jacobian)) and d = 1/(γh).
     /// Returns `false` when it is singular or not finite.
     pub fn factor(&mut self, jac: &[f64], d: f64, h: f64) -> bool {
+        debug_assert!(self.structure_set, "set_jacobian before factor");
         // Multiplications by 1/d = γh instead of a division per entry (2 300 per factorisation).
         let inv_d = 1.0 / d;
-        self.fill_wq(jac, inv_d);
+        self.fill_wq(inv_d);
         self.h = 0.0;
         self.blocked = self.factor_blocks(jac, d, inv_d);
         if !self.blocked {
@@ -106,15 +170,15 @@ impl StageMatrix {
         };
         let (n, nq, nb) = (self.n, self.nq, self.nb);
         let block = |i: usize, j: usize| {
-            let wv = Matrix3::from_fn(|r, c| jac[(nq + 3 * i + r) * n + nq + 3 * j + c]);
-            let q = self.wq_at[i * nb + j];
-            if i != j && q == ZERO_BLOCK && wv.iter().all(|v| *v == 0.0) {
+            let q = self.w_at[i * nb + j];
+            if q == ZERO_BLOCK {
                 return None;
             }
-            let mut a = if q == ZERO_BLOCK {
-                -wv
+            let b = &self.w_blocks[q];
+            let mut a = if b.wq_nonzero {
+                -(b.wv + b.wq * inv_d)
             } else {
-                -(wv + self.wq_blocks[q].2)
+                -b.wv
             };
             if i == j {
                 a += Matrix3::from_diagonal_element(d);
@@ -137,35 +201,27 @@ impl StageMatrix {
     }
 
     /// Stores W[n_q.., ..n_q]/d: its nonzero 3×3 blocks in the block rows, its scalar rows
-    /// with their nonzero ranges.
-    fn fill_wq(&mut self, jac: &[f64], inv_d: f64) {
-        let (n, nq, nb) = (self.n, self.nq, self.nb);
-        if nq == 0 {
+    /// where they are nonzero.
+    fn fill_wq(&mut self, inv_d: f64) {
+        if self.nq == 0 {
             return;
         }
         self.wq_blocks.clear();
-        for i in 0..nb {
-            for j in 0..nb {
-                let blk = Matrix3::from_fn(|r, c| jac[(nq + 3 * i + r) * n + 3 * j + c]);
-                self.wq_at[i * nb + j] = if blk.iter().any(|v| *v != 0.0) {
-                    self.wq_blocks.push((i, j, blk * inv_d));
-                    self.wq_blocks.len() - 1
-                } else {
-                    ZERO_BLOCK
-                };
-            }
-        }
-        for ((r, row), range) in self
+        self.wq_blocks.extend(
+            self.w_blocks
+                .iter()
+                .filter(|b| b.wq_nonzero)
+                .map(|b| (b.i, b.j, b.wq * inv_d)),
+        );
+        let nq = self.nq;
+        let rows = self
             .wq_rows
             .chunks_exact_mut(nq)
-            .enumerate()
-            .zip(&mut self.wq_range)
-        {
-            let jrow = &jac[(nq + 3 * nb + r) * n..(nq + 3 * nb + r) * n + nq];
-            for (v, w) in row.iter_mut().zip(jrow) {
+            .zip(self.wq_raw_rows.chunks_exact(nq));
+        for ((row, raw), &(lo, hi)) in rows.zip(&self.wq_range) {
+            for (v, w) in row[lo..hi].iter_mut().zip(&raw[lo..hi]) {
                 *v = w * inv_d;
             }
-            *range = nonzero_range(row);
         }
     }
 
@@ -243,6 +299,7 @@ mod tests {
         let (mut jac, mut scratch) = (vec![0.0; n * n], vec![0.0; 2 * n]);
         plant.jacobian(0.0, &x, &fx, &mut jac, &mut scratch);
         let mut st = StageMatrix::new(n, plant.second_order_dim());
+        st.set_jacobian(&jac);
         let r: Vec<f64> = (0..n).map(|i| ((i * 7) % 5) as f64 - 2.0).collect();
         for h in [0.02, 0.002] {
             let d = 1.0 / (crate::integrate::rosenbrock_tableau::ROS34PW2.gamma * h);
@@ -268,6 +325,55 @@ mod tests {
         }
     }
 
+    /// W's structure is read once by `set_jacobian` and serves every step size: factoring
+    /// the plant's W at 0.02 s, then at 0.002 s, solves bit for bit as a stage matrix that
+    /// only ever saw 0.002 s. After a new W (here the same with one velocity block of
+    /// the drone row made nonzero: the structure changes) it solves as a fresh one with that W.
+    #[test]
+    fn structure_of_w_serves_every_step_size() {
+        use crate::integrate::OdeSystem;
+        let cfg = crate::SystemConfig::default();
+        let options = crate::model::PlantOptions::default();
+        let params = crate::model::PlantParams::new(&cfg, 6, options).unwrap();
+        let wind = crate::wind::UniformWind(nalgebra::Vector3::new(10.0, 0.0, 0.0));
+        let plant = crate::model::Plant::new(params, wind);
+        let x = crate::model::parked_state(&plant, 100.0).unwrap().state;
+        let (n, nq) = (plant.dim(), plant.second_order_dim());
+        let mut fx = vec![0.0; n];
+        plant.rhs(0.0, &x, &mut fx);
+        let (mut jac, mut scratch) = (vec![0.0; n * n], vec![0.0; 2 * n]);
+        plant.jacobian(0.0, &x, &fx, &mut jac, &mut scratch);
+        let r: Vec<f64> = (0..n).map(|i| ((i * 7) % 5) as f64 - 2.0).collect();
+        let d_of = |h: f64| 1.0 / (crate::integrate::rosenbrock_tableau::ROS34PW2.gamma * h);
+        let solve_fresh = |jac: &[f64], h: f64| {
+            let mut st = StageMatrix::new(n, nq);
+            st.set_jacobian(jac);
+            assert!(st.factor(jac, d_of(h), h));
+            let mut u = r.clone();
+            st.solve(&mut u, d_of(h));
+            u
+        };
+        let mut reused = StageMatrix::new(n, nq);
+        reused.set_jacobian(&jac);
+        assert!(reused.factor(&jac, d_of(0.02), 0.02));
+        assert!(reused.factor(&jac, d_of(0.002), 0.002));
+        let mut u = r.clone();
+        reused.solve(&mut u, d_of(0.002));
+        assert_eq!(u, solve_fresh(&jac, 0.002));
+        // Drone velocity row (block 10) against the tether's first particle (block 0): zero
+        // in the plant's W.
+        let row = nq + 3 * 10;
+        assert!(jac[row * n + nq] == 0.0 && jac[row * n] == 0.0);
+        jac[row * n + nq] = -3.0;
+        jac[(row + 1) * n + 1] = 2.0;
+        reused.set_jacobian(&jac);
+        assert!(reused.factor(&jac, d_of(0.002), 0.002));
+        let mut v = r.clone();
+        reused.solve(&mut v, d_of(0.002));
+        assert_eq!(v, solve_fresh(&jac, 0.002));
+        assert_ne!(u, v);
+    }
+
     /// Two points (n = 12, n_q = 6) whose first velocity block is nearly cancelled by d
     /// (W_vv,00 = 0.99 I at d = 1, no stiffness) while the second couples to it with −I: the multiplier
     /// block has ∞-norm 100 > 1/τ, so the block factorisation refuses, the pivoting dense LU
@@ -288,10 +394,12 @@ mod tests {
         }
         let (h, d) = (1.0 / 0.435_866_521_508_459, 1.0);
         let mut red = StageMatrix::new(n, nq);
+        red.set_jacobian(&jac);
         assert!(red.factor(&jac, d, h));
         assert!(!red.blocked);
         assert!(red.lu.swaps() > 0);
         let mut full = StageMatrix::new(n, 0);
+        full.set_jacobian(&jac);
         assert!(full.factor(&jac, d, h));
         let r: Vec<f64> = (0..n).map(|i| i as f64 - 4.0).collect();
         assert_same_solve(&mut full, &mut red, &r, d);
@@ -314,6 +422,8 @@ mod tests {
         let r: Vec<f64> = (0..n).map(|i| i as f64 - 2.0).collect();
         let mut full = StageMatrix::new(n, 0);
         let mut red = StageMatrix::new(n, nq);
+        full.set_jacobian(&jac);
+        red.set_jacobian(&jac);
         assert!(full.factor(&jac, d, h) && red.factor(&jac, d, h));
         assert_same_solve(&mut full, &mut red, &r, d);
     }

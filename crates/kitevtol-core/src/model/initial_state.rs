@@ -120,7 +120,10 @@ pub fn mast_state<W: Wind>(
     for (j, q) in hanging.iter().enumerate() {
         write3(&mut x0, lay.pos(j), q);
     }
-    let solved = solve_in_stages(&mut p, x0, 0..lay.kcu())?;
+    // Only the tether moves, from the chain's shape: solved with its real law at once. (The
+    // two-sided first stage of `solve_in_stages` is there to form a kite pose; a slack
+    // chain buckles under it and it does not converge.)
+    let solved = solve(&p, x0, 0..lay.kcu(), MAX_ITERATIONS[1])?;
     Ok((solved, Mast::new(anchors)))
 }
 

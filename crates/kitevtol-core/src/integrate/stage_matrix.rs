@@ -113,16 +113,21 @@ impl StageMatrix {
         }
         self.w_blocks.clear();
         for i in 0..nb {
+            let rows: [&[f64]; 3] =
+                std::array::from_fn(|r| &jac[(nq + 3 * i + r) * n..(nq + 3 * i + r + 1) * n]);
+            let any = |col: usize| {
+                rows.iter()
+                    .any(|row| row[col..col + 3].iter().any(|v| *v != 0.0))
+            };
+            let block = |col: usize| Matrix3::from_fn(|r, c| rows[r][col + c]);
             for j in 0..nb {
-                let wv = Matrix3::from_fn(|r, c| jac[(nq + 3 * i + r) * n + nq + 3 * j + c]);
-                let wq = Matrix3::from_fn(|r, c| jac[(nq + 3 * i + r) * n + 3 * j + c]);
-                let wq_nonzero = wq.iter().any(|v| *v != 0.0);
-                self.w_at[i * nb + j] = if i == j || wq_nonzero || wv.iter().any(|v| *v != 0.0) {
+                let wq_nonzero = any(3 * j);
+                self.w_at[i * nb + j] = if i == j || wq_nonzero || any(nq + 3 * j) {
                     self.w_blocks.push(WBlock {
                         i,
                         j,
-                        wv,
-                        wq,
+                        wv: block(nq + 3 * j),
+                        wq: block(3 * j),
                         wq_nonzero,
                     });
                     self.w_blocks.len() - 1

@@ -8,8 +8,9 @@
 //!   launch: the default assisted launch (`run_scenario`, 20 Hz control, 10 Hz output);
 //! - T the simulated seconds (the launch's time limit);
 //! - REPEAT the runs per setting (the wall time is the best of them);
-//! - REF and each SPEC a setting `method,rtol,jacobian_max_age[,filtered]` (rtol = atol;
-//!   `filtered` sets `filter_error`); REF = none runs
+//! - REF and each SPEC a setting `method,rtol,jacobian_max_age[,filtered|,fixed=H]` (rtol =
+//!   atol; `filtered` sets `filter_error`; `fixed=H` steps H seconds without error control,
+//!   for the cost of a step size under callgrind); REF = none runs
 //!   the settings without a reference (for instruction counts under callgrind: with no SPEC
 //!   the program only builds the problem, whose count is then subtracted).
 //!
@@ -44,9 +45,11 @@ struct Trace {
 
 fn parse(spec: &str) -> (String, IntegratorOptions) {
     let p: Vec<&str> = spec.split(',').collect();
+    let extra = p.get(3).copied();
+    let fixed = extra.and_then(|e| e.strip_prefix("fixed="));
     assert!(
-        p.len() == 3 || (p.len() == 4 && p[3] == "filtered"),
-        "SPEC is method,rtol,jacobian_max_age[,filtered]: {spec:?}"
+        p.len() == 3 || (p.len() == 4 && (extra == Some("filtered") || fixed.is_some())),
+        "SPEC is method,rtol,jacobian_max_age[,filtered|,fixed=H]: {spec:?}"
     );
     let method = Method::from_name(p[0]).unwrap_or_else(|e| panic!("{e}"));
     let tol: f64 = p[1].parse().expect("rtol");
@@ -56,14 +59,15 @@ fn parse(spec: &str) -> (String, IntegratorOptions) {
         rtol: tol,
         atol: tol,
         jacobian_max_age: age,
-        filter_error: p.len() == 4,
+        filter_error: extra == Some("filtered"),
+        fixed_step: fixed.map_or(0.0, |h| h.parse().expect("fixed=H, H the step [s]")),
         max_steps: u64::MAX,
         ..IntegratorOptions::default()
     };
-    let name = if o.filter_error {
-        format!("{}+filter", p[0])
-    } else {
-        p[0].to_string()
+    let name = match (o.filter_error, fixed) {
+        (true, _) => format!("{}+filter", p[0]),
+        (_, Some(h)) => format!("{}+fixed{h}", p[0]),
+        _ => p[0].to_string(),
     };
     (name, o)
 }

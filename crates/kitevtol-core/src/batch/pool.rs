@@ -10,7 +10,8 @@ use super::job::{Job, Outcome, Record};
 use crate::{Error, Result};
 
 /// Runs `jobs` on a pool of `threads` threads (0: one per core) and calls `sink` with each
-/// run's record as soon as it ends, from the worker thread that ran it (in no fixed order).
+/// run's record as soon as it ends, from the worker thread that ran it (in no fixed order),
+/// after handing the memory the run freed back to the system ([`super::heap`]).
 /// A run that panics is recorded as errored with the panic's message. Once `stop` is set,
 /// runs in flight end at their next control sample and the runs not started are skipped;
 /// neither is recorded. Returns the number of records sent, or a configuration error when
@@ -47,6 +48,7 @@ pub fn run_batch(
                         Outcome::Errored(format!("the run panicked: {}", panic_text(&*panic)))
                     }
                 };
+                super::heap::release_free_memory();
                 sink(Record {
                     index,
                     turbulence_seed: job.turbulence_seed(),

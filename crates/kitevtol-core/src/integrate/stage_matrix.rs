@@ -284,13 +284,9 @@ mod tests {
         }
     }
 
-    /// The plant's stage matrix at the parked state (6 segments, uniform 10 m/s, h = 0.02 s
-    /// and 0.002 s) is factored by 3×3 blocks (no multiplier block above the threshold), and
-    /// the block solve equals the pivoting dense LU's to 1e-10 relative (rounding). The dense
-    /// LU keeps every diagonal pivot there: its band survives (partial pivoting swapped 13 of
-    /// its 35 rows).
-    #[test]
-    fn parked_plant_stage_matrix_factors_by_blocks() {
+    /// The plant's Jacobian W at the parked state (6 segments, 100 m, uniform 10 m/s) with
+    /// its dimension n and n_q.
+    fn parked_plant_jacobian() -> (usize, usize, Vec<f64>) {
         use crate::integrate::OdeSystem;
         let cfg = crate::SystemConfig::default();
         let options = crate::model::PlantOptions::default();
@@ -303,7 +299,18 @@ mod tests {
         plant.rhs(0.0, &x, &mut fx);
         let (mut jac, mut scratch) = (vec![0.0; n * n], vec![0.0; 2 * n]);
         plant.jacobian(0.0, &x, &fx, &mut jac, &mut scratch);
-        let mut st = StageMatrix::new(n, plant.second_order_dim());
+        (n, plant.second_order_dim(), jac)
+    }
+
+    /// The plant's stage matrix at the parked state (6 segments, uniform 10 m/s, h = 0.02 s
+    /// and 0.002 s) is factored by 3×3 blocks (no multiplier block above the threshold), and
+    /// the block solve equals the pivoting dense LU's to 1e-10 relative (rounding). The dense
+    /// LU keeps every diagonal pivot there: its band survives (partial pivoting swapped 13 of
+    /// its 35 rows).
+    #[test]
+    fn parked_plant_stage_matrix_factors_by_blocks() {
+        let (n, nq, jac) = parked_plant_jacobian();
+        let mut st = StageMatrix::new(n, nq);
         st.set_jacobian(&jac);
         let r: Vec<f64> = (0..n).map(|i| ((i * 7) % 5) as f64 - 2.0).collect();
         for h in [0.02, 0.002] {
@@ -336,18 +343,7 @@ mod tests {
     /// the drone row made nonzero: the structure changes) it solves as a fresh one with that W.
     #[test]
     fn structure_of_w_serves_every_step_size() {
-        use crate::integrate::OdeSystem;
-        let cfg = crate::SystemConfig::default();
-        let options = crate::model::PlantOptions::default();
-        let params = crate::model::PlantParams::new(&cfg, 6, options).unwrap();
-        let wind = crate::wind::UniformWind(nalgebra::Vector3::new(10.0, 0.0, 0.0));
-        let plant = crate::model::Plant::new(params, wind);
-        let x = crate::model::parked_state(&plant, 100.0).unwrap().state;
-        let (n, nq) = (plant.dim(), plant.second_order_dim());
-        let mut fx = vec![0.0; n];
-        plant.rhs(0.0, &x, &mut fx);
-        let (mut jac, mut scratch) = (vec![0.0; n * n], vec![0.0; 2 * n]);
-        plant.jacobian(0.0, &x, &fx, &mut jac, &mut scratch);
+        let (n, nq, mut jac) = parked_plant_jacobian();
         let r: Vec<f64> = (0..n).map(|i| ((i * 7) % 5) as f64 - 2.0).collect();
         let d_of = |h: f64| 1.0 / (crate::integrate::rosenbrock_tableau::ROS34PW2.gamma * h);
         let solve_fresh = |jac: &[f64], h: f64| {

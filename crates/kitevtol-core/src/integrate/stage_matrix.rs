@@ -70,7 +70,7 @@ pub(crate) struct StageMatrix {
     /// Columns [lo, hi) of each scalar row outside which it is exactly zero (a mechanical W
     /// is sparse: a position moves the forces of its neighbours only).
     wq_range: Vec<(usize, usize)>,
-    /// Whether `w_blocks` and `wq_raw_rows` hold the W given to `factor`.
+    /// Whether `set_jacobian` has been called (`factor` checks it in debug builds).
     structure_set: bool,
     rq: Vec<f64>,
     /// The step the factorisation was built for; 0 = none.

@@ -29,10 +29,11 @@ use crate::error::{Error, Result};
 pub const LU_REUSE: f64 = 1e-6;
 
 /// Age (accepted steps) from which W is refreshed when a new step size needs a new LU anyway.
-/// A fresher W lets the following steps grow, but the plant's Jacobian costs about twice an
-/// LU (92 k against 43 k instructions, docs/performance.md). Instructions under callgrind,
-/// default assisted launch / 100 s parked / reel-out (`benches/examples/work_precision.rs`):
-/// never 1 934 M / 466 M / 391 M; age ≥ 1: 1 971 / 473 / 386; ≥ 5: 1 786 / 459 / 383;
+/// A fresher W lets the following steps grow, but the plant's Jacobian costs more than an
+/// LU (107.6 k against 24.6 k instructions, docs/performance.md). The age was chosen at
+/// commit a53a930, when an LU took 43 k: instructions under callgrind, default assisted
+/// launch / 100 s parked / reel-out (`benches/examples/work_precision.rs`): never
+/// 1 934 M / 466 M / 391 M; age ≥ 1: 1 971 / 473 / 386; ≥ 5: 1 786 / 459 / 383;
 /// ≥ 10: 1 746 / 456 / 381; ≥ 20: 1 804 M on the launch.
 pub const REFRESH_WITH_LU: u32 = 10;
 

@@ -6,12 +6,13 @@ Runs the release-build example `scenario_once` for every result of the paper's s
 factor of each default scenario, and prints for each result the paper's claim, our numbers
 and `pass` or `differ` by the criteria written next to each row (CRITERIA below).
 
-    python3 benches/scenarios.py              # everything (~10-15 min on 2 cores)
-    python3 benches/scenarios.py --quick      # without the assisted-launch sweeps (~1 min)
+    python3 benches/scenarios.py              # everything (~10 s on 2 cores, build apart)
+    python3 benches/scenarios.py --quick      # without the assisted-launch sweeps
     python3 benches/scenarios.py --markdown   # Markdown tables with the machine
 
 Every run has RAYON_NUM_THREADS=1. The sweeps run `--jobs` processes at a time (default 2);
-the real-time-factor runs run one at a time afterwards. `--save FILE` keeps the raw JSON
+the real-time-factor runs run one at a time afterwards, `--rtf-rounds` rounds of the
+default scenarios in turn (default 5), reported as median (min–max). `--save FILE` keeps the raw JSON
 lines, `--load FILE` prints the tables from them without running anything.
 """
 
@@ -117,7 +118,7 @@ def plan(seeds: int, quick: bool) -> list[tuple[str, str, dict, bool]]:
     return runs
 
 
-def run_all(seeds: int, quick: bool, jobs: int, where: dict) -> dict:
+def run_all(seeds: int, quick: bool, jobs: int, where: dict, rtf_rounds: int) -> dict:
     runs = plan(seeds, quick)
     # The long runs first so that the short ones fill the other process.
     order = sorted(range(len(runs)), key=lambda i: runs[i][1] != "assisted-launch")
@@ -131,13 +132,16 @@ def run_all(seeds: int, quick: bool, jobs: int, where: dict) -> dict:
 
     with ThreadPoolExecutor(max_workers=jobs) as pool:
         list(pool.map(go, order))
-    # The real-time factor: each default scenario alone.
+    # The real-time factor: each default scenario alone, the scenarios alternated round by
+    # round so that a slow spell of a shared host falls on all of them alike.
     names = ["mast-launch", "landing"] if quick else ["assisted-launch", "mast-launch", "landing"]
     rtf = []
-    for name in names:
-        rtf.append(dict(run_one(name, {}), group="rtf"))
-        print(f"  {name} (default, alone): rtf {rtf[-1].get('real_time_factor')}", file=sys.stderr, flush=True)
-    return {"machine": where, "quick": quick, "seeds": seeds, "runs": results + rtf}
+    for k in range(rtf_rounds):
+        for name in names:
+            rtf.append(dict(run_one(name, {}), group="rtf", round=k))
+            print(f"  {name} (default, alone, round {k + 1}): rtf {rtf[-1].get('real_time_factor')}",
+                  file=sys.stderr, flush=True)
+    return {"machine": where, "quick": quick, "seeds": seeds, "rtf_rounds": rtf_rounds, "runs": results + rtf}
 
 
 def machine() -> dict:
@@ -180,6 +184,13 @@ def spread(values: list[float], digits: int = 1, scale: float = 1.0) -> str:
     if len(v) == 1 or max(v) - min(v) < 0.5 * 10**-digits:
         return fmt(statistics.fmean(v), digits)
     return f"{statistics.fmean(v):.{digits}f} ({min(v):.{digits}f}–{max(v):.{digits}f})"
+
+
+def median_range(values: list[float], digits: int) -> str:
+    """median (min–max) of the values, or the one value."""
+    if len(values) == 1:
+        return fmt(values[0], digits)
+    return f"{statistics.median(values):.{digits}f} ({min(values):.{digits}f}–{max(values):.{digits}f})"
 
 
 def verdicts(rs: list[dict]) -> str:
@@ -340,15 +351,19 @@ def sweep_rows(data: dict) -> tuple[list[str], list[list[str]]]:
 
 
 def rtf_rows(data: dict) -> tuple[list[str], list[list[str]]]:
-    head = ["scenario (defaults)", "simulated [s]", "wall [s]", "real-time factor", "steps", "rhs calls",
-            "factorizations", f"≥ {RTF_TARGET:.0f}×"]
+    """One row per default scenario: the median of its rounds (min–max in brackets); the
+    verdict is on the median. The counters are the same in every round (same bits)."""
+    head = ["scenario (defaults)", "rounds", "simulated [s]", "wall [s]", "real-time factor", "steps", "rhs calls",
+            "factorizations", f"median ≥ {RTF_TARGET:.0f}×"]
     body = []
-    for r in data["runs"]:
-        if r["group"] != "rtf" or "error" in r:
-            continue
-        body.append([r["scenario"], fmt(r["t"]), fmt(r["wall_time"], 2), fmt(r["real_time_factor"], 0),
-                     str(r["steps"]), str(r["rhs_calls"]), str(r["factorizations"]),
-                     ok(r["real_time_factor"] >= RTF_TARGET)])
+    runs = [r for r in data["runs"] if r["group"] == "rtf" and "error" not in r]
+    for name in dict.fromkeys(r["scenario"] for r in runs):
+        rs = [r for r in runs if r["scenario"] == name]
+        factor = [r["real_time_factor"] for r in rs]
+        r = rs[0]
+        body.append([name, str(len(rs)), fmt(r["t"]), median_range([x["wall_time"] for x in rs], 2),
+                     median_range(factor, 0), str(r["steps"]), str(r["rhs_calls"]), str(r["factorizations"]),
+                     ok(statistics.median(factor) >= RTF_TARGET)])
     return head, body
 
 
@@ -391,6 +406,8 @@ def main() -> int:
     ap.add_argument("--quick", action="store_true", help="skip the assisted-launch sweeps")
     ap.add_argument("--seeds", type=int, default=3, help="turbulence seeds 0..N-1 per configuration (default 3)")
     ap.add_argument("--jobs", type=int, default=2, help="processes at a time for the sweeps (default 2)")
+    ap.add_argument("--rtf-rounds", type=int, default=5,
+                    help="rounds of the default scenarios for the real-time factor (default 5)")
     ap.add_argument("--no-build", action="store_true", help="use the built example as it is")
     ap.add_argument("--save", type=Path, help="write the raw results (JSON) here")
     ap.add_argument("--load", type=Path, help="print the tables of saved results; run nothing")
@@ -401,7 +418,7 @@ def main() -> int:
         where = machine()  # the tree that is built and run
         if not args.no_build:
             build()
-        data = run_all(args.seeds, args.quick, max(1, args.jobs), where)
+        data = run_all(args.seeds, args.quick, max(1, args.jobs), where, max(1, args.rtf_rounds))
         if args.save:
             args.save.write_text(json.dumps(data, indent=1) + "\n")
     print(report(data, args.markdown), end="")

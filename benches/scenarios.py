@@ -12,7 +12,8 @@ and `pass` or `differ` by the criteria written next to each row (CRITERIA below)
 
 Every run has RAYON_NUM_THREADS=1. The sweeps run `--jobs` processes at a time (default 2);
 the real-time-factor runs run one at a time afterwards, `--rtf-rounds` rounds of the
-default scenarios in turn (default 5), reported as median (min–max). `--save FILE` keeps the raw JSON
+default scenarios in turn (default 5), `--rtf-interval` seconds apart (default 0), reported
+as median (min–max). `--save FILE` keeps the raw JSON
 lines, `--load FILE` prints the tables from them without running anything.
 """
 
@@ -29,6 +30,7 @@ import statistics
 import subprocess
 import sys
 import tempfile
+import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
@@ -118,7 +120,7 @@ def plan(seeds: int, quick: bool) -> list[tuple[str, str, dict, bool]]:
     return runs
 
 
-def run_all(seeds: int, quick: bool, jobs: int, where: dict, rtf_rounds: int) -> dict:
+def run_all(seeds: int, quick: bool, jobs: int, where: dict, rtf_rounds: int, rtf_interval: float) -> dict:
     runs = plan(seeds, quick)
     # The long runs first so that the short ones fill the other process.
     order = sorted(range(len(runs)), key=lambda i: runs[i][1] != "assisted-launch")
@@ -137,11 +139,14 @@ def run_all(seeds: int, quick: bool, jobs: int, where: dict, rtf_rounds: int) ->
     names = ["mast-launch", "landing"] if quick else ["assisted-launch", "mast-launch", "landing"]
     rtf = []
     for k in range(rtf_rounds):
+        if k > 0:
+            time.sleep(rtf_interval)
         for name in names:
             rtf.append(dict(run_one(name, {}), group="rtf", round=k))
             print(f"  {name} (default, alone, round {k + 1}): rtf {rtf[-1].get('real_time_factor')}",
                   file=sys.stderr, flush=True)
-    return {"machine": where, "quick": quick, "seeds": seeds, "rtf_rounds": rtf_rounds, "runs": results + rtf}
+    return {"machine": where, "quick": quick, "seeds": seeds, "rtf_rounds": rtf_rounds,
+            "rtf_interval": rtf_interval, "runs": results + rtf}
 
 
 def machine() -> dict:
@@ -408,6 +413,8 @@ def main() -> int:
     ap.add_argument("--jobs", type=int, default=2, help="processes at a time for the sweeps (default 2)")
     ap.add_argument("--rtf-rounds", type=int, default=5,
                     help="rounds of the default scenarios for the real-time factor (default 5)")
+    ap.add_argument("--rtf-interval", type=float, default=0.0,
+                    help="seconds between those rounds, to spread them over the host's spells (default 0)")
     ap.add_argument("--no-build", action="store_true", help="use the built example as it is")
     ap.add_argument("--save", type=Path, help="write the raw results (JSON) here")
     ap.add_argument("--load", type=Path, help="print the tables of saved results; run nothing")
@@ -418,7 +425,8 @@ def main() -> int:
         where = machine()  # the tree that is built and run
         if not args.no_build:
             build()
-        data = run_all(args.seeds, args.quick, max(1, args.jobs), where, max(1, args.rtf_rounds))
+        data = run_all(args.seeds, args.quick, max(1, args.jobs), where, max(1, args.rtf_rounds),
+                       max(0.0, args.rtf_interval))
         if args.save:
             args.save.write_text(json.dumps(data, indent=1) + "\n")
     print(report(data, args.markdown), end="")

@@ -115,6 +115,47 @@ def test_same_rows_for_one_and_two_threads(one_thread, tmp_path) -> None:
     assert df1.turbulence_seed.nunique() == len(df1)
 
 
+def test_the_finished_file_is_in_the_sweeps_order(tmp_path) -> None:
+    # Two threads finish the runs in no fixed order; the parts are in that order, the
+    # finished file and the DataFrame in the sweep's.
+    out = tmp_path / "r.parquet"
+    df = batch.sweep(SCENARIO, GRID, SEEDS, out, workers=2, options=OPTIONS, progress=False)
+    on_disk = batch.read(out)
+    assert list(zip(on_disk.w20, on_disk.reel_speed, on_disk.seed, strict=True)) == list(zip(df.w20, df.reel_speed, df.seed, strict=True))
+    assert df[["w20", "reel_speed"]].drop_duplicates().values.tolist() == [[4.0, -1.0], [4.0, -3.0], [8.0, -1.0], [8.0, -3.0]]
+
+
+def test_kept_series_are_the_series_of_kitevtol_run(one_thread, tmp_path) -> None:
+    out = tmp_path / "s.parquet"
+    grid = {"w20": [4.0, 8.0], "reel_speed": [-3.0]}
+    df = batch.sweep(SCENARIO, grid, 2, out, workers=2, options=OPTIONS, progress=False, series=True)
+    files = sorted((tmp_path / "s.parquet.series").glob("run-*.parquet"))
+    assert len(files) == len(df) == 4
+    row = df[(df.w20 == 8.0) & (df.seed == 1)].iloc[0]
+    kept = batch.read_series(out, seed=1, w20=8.0, reel_speed=-3.0)
+    assert kept.attrs["run"] == {"params": {"w20": 8.0, "reel_speed": -3.0}, "seed": 1, "turbulence_seed": int(row.turbulence_seed)}
+    r = kitevtol.run(SCENARIO, seed=int(row.turbulence_seed), w20=8.0, reel_speed=-3.0, **OPTIONS)
+    # The same bits as the run alone: the series are the run's own.
+    assert kept["t"].to_numpy().tobytes() == r.t.tobytes() and kept["t"].iloc[-1] == pytest.approx(row.t_end, abs=0.05)
+    assert np.array_equal(kept["tether_force"], r.tether_force)
+    assert np.array_equal(kept[["kite_position_x", "kite_position_y", "kite_position_z"]], r.kite_position)
+    assert np.array_equal(kept["kcu_z"], r.positions[:, r.point_names.index("kcu"), 2])
+    # A run without a start (W20 = 4 m/s) keeps its empty series; off by default, no folder.
+    assert len(batch.read_series(out, seed=0, w20=4.0, reel_speed=-3.0)) == 0
+    assert not (one_thread[1].parent / "r.parquet.series").exists()
+    with pytest.raises(kitevtol.IoError, match="no series of the run"):
+        batch.read_series(out, seed=5, w20=8.0, reel_speed=-3.0)
+
+
+def test_an_unreadable_results_file_is_an_io_error_naming_it(tmp_path) -> None:
+    junk = tmp_path / "junk.parquet"
+    junk.write_bytes(b"not parquet at all")
+    with pytest.raises(kitevtol.IoError, match="junk.parquet: not a readable Parquet file"):
+        batch.read(junk)
+    with pytest.raises(kitevtol.IoError, match="junk.parquet: not a readable Parquet file"):
+        batch.sweep(SCENARIO, {"w20": [4.0]}, 1, junk, options=OPTIONS, progress=False)
+
+
 def test_a_row_is_the_run_of_its_turbulence_seed(one_thread) -> None:
     df, _ = one_thread
     row = df[(df.w20 == 8.0) & (df.reel_speed == -1.0) & (df.seed == 1)].iloc[0]

@@ -109,9 +109,8 @@ def test_ctrl_c_on_the_command_line_stops_promptly_and_resume_finishes(uninterru
     assert again.returncode == 2 and "--resume" in again.stderr and len(again.stderr.strip().splitlines()) == 1
     done = subprocess.run([*CLI, *args, "--resume", "--json"], capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
-    # The file holds the rows in the order they finished; in the sweep's order they are the same.
-    stored = batch.read(out).sort_values(["w20", "reel_speed", "seed"], ascending=[True, False, True], ignore_index=True)
-    _same_rows(stored, uninterrupted)
+    # The finished file holds the rows in the sweep's order, as the uninterrupted sweep's.
+    _same_rows(batch.read(out), uninterrupted)
 
 
 @pytest.mark.parametrize(
@@ -132,3 +131,19 @@ def test_a_bad_sweep_file_is_one_line_before_anything_runs(text, field, tmp_path
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("kitevtol: error:") and field in lines[0], r.stderr
     assert not out.exists() and not (tmp_path / "r.parquet.parts").exists()
+
+
+def test_an_unreadable_file_and_a_bad_scheduler_are_one_line_errors(tmp_path) -> None:
+    junk = tmp_path / "junk.parquet"
+    junk.write_bytes(b"not parquet")
+    spec = tmp_path / "sweep.toml"
+    spec.write_text('scenario = "landing"\nseeds = 1\n[grid]\nw20 = [8.0]\n')
+    for args, says in [
+        (["envelope", str(junk), "--out", str(tmp_path / "env")], "junk.parquet: not a readable Parquet file"),
+        (["sweep", str(spec), "--out", str(junk), "--resume"], "junk.parquet: not a readable Parquet file"),
+        (["sweep", str(spec), "--out", str(tmp_path / "b.parquet"), "--scheduler", "bogus"], "scheduler = 'bogus'"),
+    ]:
+        r = subprocess.run([*CLI, *args], capture_output=True, text=True, timeout=120)
+        assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr
+        last = r.stderr.strip().splitlines()[-1]
+        assert last.startswith("kitevtol: error:") and says in last, r.stderr

@@ -175,6 +175,8 @@ def _settings(_ctx: click.Context, _param: click.Parameter, values: tuple[str, .
             value: Any = json.loads(text)
         except json.JSONDecodeError:
             value = text
+        if text.strip().lower().lstrip("+-") in ("nan", "inf", "infinity"):
+            raise click.BadParameter(f"{key} = {text}: must be a finite number", param_hint="'--set'")
         *sections, leaf = key.split(".")
         node = out
         for section in sections:
@@ -216,6 +218,8 @@ def run_cmd(name: str, w20: float | None, seed: int | None, config_path: str | N
                     bar.update(done - bar.pos)
 
             result = run(name, config_path, progress=progress, **overrides)
+            # A run that ends before its time limit (a verdict) is complete all the same.
+            bar.update(1000 - bar.pos)
     else:
         result = run(name, config_path, **overrides)
     summary = result.summary()
@@ -323,6 +327,9 @@ def main() -> None:
     except OSError as exc:  # a file that cannot be read or written
         click.echo(f"kitevtol: error: {exc}", err=True)
         sys.exit(2)
+    except ImportError as exc:  # an optional dependency not installed: its message says which extra
+        click.echo(f"kitevtol: error: {exc}", err=True)
+        sys.exit(2)
 
 
 @cli.command("sweep")
@@ -332,29 +339,35 @@ def main() -> None:
 @click.option("--scheduler", default=None, metavar="ADDRESS", help="Run on a Dask cluster: its scheduler address (tcp://host:8786), or 'local' for a LocalCluster on this machine.")
 @click.option("--chunk-size", type=click.IntRange(1, 10_000), default=None, help="With --scheduler: runs per Dask task (default: about four tasks per worker thread, at most 50).")
 @click.option("--resume", is_flag=True, help="Continue the sweep in OUT: the runs already there are not run again. Without it, an existing OUT is an error.")
+@click.option("--series", is_flag=True, help="Also keep every run's time series, one Parquet file per run in OUT.series/.")
 @click.option("--json", "as_json", is_flag=True, help="Print the summary as JSON (and no progress line).")
-def sweep_cmd(sweep_file: str, out: str, workers: int | None, scheduler: str | None, chunk_size: int | None, resume: bool, as_json: bool) -> None:
+def sweep_cmd(sweep_file: str, out: str, workers: int | None, scheduler: str | None, chunk_size: int | None, resume: bool, series: bool, as_json: bool) -> None:
     """Run the sweep of SWEEP.toml (a scenario, a [grid] of parameters, seeds; docs/batches.md)
     into a Parquet file, one row per run; the file is checked in full before the first run.
     Prints the successes and the failures by reason. Ctrl-C stops it (exit 130), keeping
     every finished run; run it again with --resume to finish it."""
     from .batch import Sweep, sweep
+    from .batch.series import series_folder
     from .batch.store import parts_folder
 
     spec = Sweep.from_toml(sweep_file)
     target = pathlib.Path(out)
     if not resume and (target.exists() or parts_folder(target).exists()):
         raise click.BadParameter(f"{out} exists: pass --resume to continue its sweep, or remove it", param_hint="'--out'")
-    df = sweep(spec, out=out, workers=workers, scheduler=scheduler, resume=True, chunk_size=chunk_size, progress=False if as_json else None)
+    if scheduler not in (None, "local") and not as_json:
+        click.echo(f"connecting to the Dask scheduler at {scheduler} …", err=True)
+    df = sweep(spec, out=out, workers=workers, scheduler=scheduler, resume=True, chunk_size=chunk_size, progress=False if as_json else None, series=series)
     reasons = {str(k): int(v) for k, v in df["reason"].value_counts().items()}
     summary = {"scenario": spec.scenario, "runs": len(df), "successes": int(df["success"].sum()), "reasons": reasons, "out": str(target)}
+    if series:
+        summary["series"] = str(series_folder(target))
     if as_json:
         click.echo(json.dumps(summary, indent=2))
         return
     click.echo(f"{spec.scenario}: {summary['successes']} of {summary['runs']} runs succeeded")
     for reason, count in sorted(reasons.items(), key=lambda kv: -kv[1]):
         click.echo(f"{reason:>24}: {count}")
-    click.echo(f"wrote {target}", err=True)
+    click.echo(f"wrote {target}" + (f" and {summary['series']}/" if series else ""), err=True)
 
 
 @cli.command("envelope")

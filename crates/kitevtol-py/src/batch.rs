@@ -16,6 +16,7 @@ use std::sync::mpsc;
 
 use crate::config::parse;
 use crate::errors::{SIGNAL_CHECK_INTERVAL, to_py};
+use crate::scenario::put_series;
 use kitevtol_core::Error;
 use kitevtol_core::batch::{Job, Outcome, Record, run_batch as core_run_batch};
 use kitevtol_core::scenario::{Metrics, Scenario, ScenarioOptions};
@@ -37,21 +38,24 @@ pub fn batch_metric_names() -> Vec<&'static str> {
 /// last call. Every job is parsed and validated before the first run (ConfigError naming the
 /// field, with the job's index). A record is a dict: `index`, `turbulence_seed`, `success`,
 /// `reason` (`"error"` for a run that ended in an error), `message`, `t_end` [s],
-/// `wall_time` [s] and one entry per metric (`None`: did not happen, or errored). Returns
-/// the number of records handed over.
+/// `wall_time` [s] and one entry per metric (`None`: did not happen, or errored); with
+/// `series`, a run that finished also has `series`, a dict of its recorded columns as
+/// `run_scenario` returns them. Returns the number of records handed over.
 #[pyfunction]
-#[pyo3(signature = (jobs, on_records, threads = 0))]
+#[pyo3(signature = (jobs, on_records, threads = 0, series = false))]
 pub fn run_batch(
     py: Python<'_>,
     jobs: Vec<(String, String, String, u64, String)>,
     on_records: Py<PyAny>,
     threads: usize,
+    series: bool,
 ) -> PyResult<usize> {
     let jobs = jobs
         .into_iter()
         .enumerate()
         .map(|(i, (config, scenario, options, sweep_seed, key))| {
-            job(&config, &scenario, &options, sweep_seed, key).map_err(|e| with_index(py, e, i))
+            job(&config, &scenario, &options, sweep_seed, key, series)
+                .map_err(|e| with_index(py, e, i))
         })
         .collect::<PyResult<Vec<Job>>>()?;
     let stop = AtomicBool::new(false);
@@ -82,7 +86,7 @@ pub fn run_batch(
                     let handed = Python::attach(|py| {
                         if !pending.is_empty() {
                             let list = PyList::empty(py);
-                            for r in &pending {
+                            for r in pending.drain(..) {
                                 list.append(record(py, r)?)?;
                             }
                             on_records.call1(py, (list,))?;
@@ -114,7 +118,14 @@ pub fn run_batch(
 }
 
 /// One job from its JSON parts, validated.
-fn job(config: &str, scenario: &str, options: &str, sweep_seed: u64, key: String) -> PyResult<Job> {
+fn job(
+    config: &str,
+    scenario: &str,
+    options: &str,
+    sweep_seed: u64,
+    key: String,
+    keep_series: bool,
+) -> PyResult<Job> {
     let scenario = Scenario::from_name(scenario).map_err(to_py)?;
     Ok(Job {
         config: parse(config)?,
@@ -122,6 +133,7 @@ fn job(config: &str, scenario: &str, options: &str, sweep_seed: u64, key: String
         options: ScenarioOptions::from_json_str(scenario, options).map_err(to_py)?,
         sweep_seed,
         key,
+        keep_series,
     })
 }
 
@@ -134,12 +146,12 @@ fn with_index(py: Python<'_>, err: PyErr, index: usize) -> PyErr {
     err
 }
 
-/// A record as a flat dict.
-fn record<'py>(py: Python<'py>, r: &Record) -> PyResult<Bound<'py, PyDict>> {
+/// A record as a flat dict (its series, if kept, moved into numpy arrays).
+fn record(py: Python<'_>, r: Record) -> PyResult<Bound<'_, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("index", r.index)?;
     d.set_item("turbulence_seed", r.turbulence_seed)?;
-    match &r.outcome {
+    match r.outcome {
         Outcome::Finished(s) => {
             d.set_item("success", s.verdict.success())?;
             d.set_item("reason", s.verdict.reason())?;
@@ -149,6 +161,11 @@ fn record<'py>(py: Python<'py>, r: &Record) -> PyResult<Bound<'py, PyDict>> {
             // An infinity is an extremum over no sample: `None`, as in `run_scenario`.
             for (name, value) in s.metrics.named() {
                 d.set_item(name, value.filter(|x| !x.is_infinite()))?;
+            }
+            if let Some(kept) = s.series {
+                let columns = PyDict::new(py);
+                put_series(py, &columns, kept.series, kept.point_names)?;
+                d.set_item("series", columns)?;
             }
         }
         Outcome::Errored(message) => {

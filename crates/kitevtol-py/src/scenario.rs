@@ -109,25 +109,15 @@ pub fn run_scenario<'py>(
     convert(py, result)
 }
 
-/// The result as a dict of numpy arrays and plain values.
-fn convert<'py>(py: Python<'py>, result: ScenarioResult) -> PyResult<Bound<'py, PyDict>> {
-    let ScenarioResult {
-        scenario,
-        parameters: resolved,
-        verdict,
-        metrics,
-        phases,
-        series,
-        point_names,
-        segments,
-        path,
-        path_origin,
-        max_thrust,
-        stats,
-        wall_time,
-        real_time_factor,
-    } = result;
-    let out = PyDict::new(py);
+/// The recorded columns of `series` into `out`, moved into numpy arrays without copies: one
+/// 1-D array per scalar signal (`phase` as integers), (n_t, 3) arrays for the 3-vectors,
+/// `positions` (n_t, n_points, 3) and `point_names`.
+pub(crate) fn put_series<'py>(
+    py: Python<'py>,
+    out: &Bound<'py, PyDict>,
+    series: Series,
+    point_names: Vec<String>,
+) -> PyResult<()> {
     let n_t = series.len();
     let points = point_names.len();
     // Every field named: a column added to `Series` fails to compile here until passed on.
@@ -190,6 +180,29 @@ fn convert<'py>(py: Python<'py>, result: ScenarioResult) -> PyResult<Bound<'py, 
         positions.into_pyarray(py).reshape([n_t, points, 3])?,
     )?;
     out.set_item("point_names", point_names)?;
+    Ok(())
+}
+
+/// The result as a dict of numpy arrays and plain values.
+fn convert<'py>(py: Python<'py>, result: ScenarioResult) -> PyResult<Bound<'py, PyDict>> {
+    let ScenarioResult {
+        scenario,
+        parameters: resolved,
+        verdict,
+        metrics,
+        phases,
+        series,
+        point_names,
+        segments,
+        path,
+        path_origin,
+        max_thrust,
+        stats,
+        wall_time,
+        real_time_factor,
+    } = result;
+    let out = PyDict::new(py);
+    put_series(py, &out, series, point_names)?;
 
     let v = PyDict::new(py);
     v.set_item("success", verdict.success())?;

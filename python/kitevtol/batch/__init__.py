@@ -12,7 +12,8 @@ batch.envelope.write("landing.parquet", "maps/")
 
 * :func:`sweep` runs a sweep and returns its DataFrame; :class:`Sweep` is a validated sweep
   (:meth:`Sweep.from_toml` reads a sweep file);
-* :func:`read` reads a results file (also of an interrupted sweep);
+* :func:`read` reads a results file (also of an interrupted sweep), :func:`read_series` the
+  time series of one run of a sweep that kept them (``series=True``);
 * :mod:`kitevtol.batch.envelope`: success probabilities with Wilson intervals and the maps.
 
 Needs pyarrow and pandas (``pip install 'kitevtol[batch]'``); the Dask backend also
@@ -23,7 +24,8 @@ from __future__ import annotations
 
 from . import envelope
 from .runner import sweep
+from .series import read_series
 from .spec import Run, Sweep
 from .store import read
 
-__all__ = ["Run", "Sweep", "envelope", "read", "sweep"]
+__all__ = ["Run", "Sweep", "envelope", "read", "read_series", "sweep"]

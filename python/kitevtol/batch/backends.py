@@ -18,20 +18,20 @@ from .spec import Run
 Deliver = Callable[[list[tuple[Run, dict[str, Any]]]], None]
 
 
-def run_local(runs: Sequence[Run], scenario: str, workers: int | None, deliver: Deliver) -> None:
-    """Runs on a pool of ``workers`` threads (``None``: one per core). Ctrl-C stops the
-    runs within one control sample and raises KeyboardInterrupt; the groups delivered
-    before are kept."""
+def run_local(runs: Sequence[Run], scenario: str, workers: int | None, deliver: Deliver, series: bool = False) -> None:
+    """Runs on a pool of ``workers`` threads (``None``: one per core); with ``series`` the
+    records carry the runs' time series. Ctrl-C stops the runs within one control sample and
+    raises KeyboardInterrupt; the groups delivered before are kept."""
     if workers is not None and not 1 <= workers <= 1024:
         raise ConfigError(f"workers = {workers}: must be in [1, 1024]", "workers", str(workers), "an integer in [1, 1024]")
-    _core.run_batch([r.job(scenario) for r in runs], lambda records: deliver([(runs[rec.pop("index")], rec) for rec in records]), threads=workers or 0)
+    _core.run_batch([r.job(scenario) for r in runs], lambda records: deliver([(runs[rec.pop("index")], rec) for rec in records]), threads=workers or 0, series=series)
 
 
-def run_chunk(jobs: list[tuple[str, str, str, int, str]]) -> list[dict[str, Any]]:
+def run_chunk(jobs: list[tuple[str, str, str, int, str]], series: bool = False) -> list[dict[str, Any]]:
     """One Dask task: the chunk's runs one after the other (the cluster's workers are the
-    parallelism), their records in a list."""
+    parallelism), their records (with their series, if asked for) in a list."""
     records: list[dict[str, Any]] = []
-    _core.run_batch(jobs, records.extend, threads=1)
+    _core.run_batch(jobs, records.extend, threads=1, series=series)
     return records
 
 
@@ -50,12 +50,15 @@ def _client(scheduler: Any, workers: int | None) -> tuple[Any, list[Any]]:
         client = Client(cluster)
         return client, [client, cluster]
     if isinstance(scheduler, str) or hasattr(scheduler, "scheduler_address"):
-        client = Client(scheduler)
+        try:
+            client = Client(scheduler)
+        except (ValueError, OSError) as e:  # a malformed address, or no scheduler there
+            raise ConfigError(f"scheduler = {scheduler!r}: {e}", "scheduler", repr(scheduler), "'local' or the address of a running Dask scheduler (tcp://host:8786)") from None
         return client, [client]
     raise ConfigError(f"scheduler must be 'local', an address, a Dask cluster or a Client, not {type(scheduler).__name__}", "scheduler", repr(scheduler), "'local', an address, a cluster or a Client")
 
 
-def run_dask(runs: Sequence[Run], scenario: str, scheduler: Any, workers: int | None, chunk_size: int | None, deliver: Deliver) -> None:
+def run_dask(runs: Sequence[Run], scenario: str, scheduler: Any, workers: int | None, chunk_size: int | None, deliver: Deliver, series: bool = False) -> None:
     """Runs as tasks on a Dask cluster, ``chunk_size`` runs a task (default: about four
     tasks per worker thread, at most 50 runs a task); each finished task is delivered as
     it completes. Ctrl-C cancels the tasks not finished."""
@@ -70,7 +73,7 @@ def run_dask(runs: Sequence[Run], scenario: str, scheduler: Any, workers: int | 
             raise ConfigError(f"chunk_size = {size}: must be >= 1", "chunk_size", str(size), ">= 1")
         for i in range(0, len(runs), size):
             chunk = runs[i : i + size]
-            futures[client.submit(run_chunk, [r.job(scenario) for r in chunk], pure=False)] = chunk
+            futures[client.submit(run_chunk, [r.job(scenario) for r in chunk], series, pure=False)] = chunk
         for future in as_completed(list(futures)):
             chunk = futures.pop(future)
             deliver([(chunk[rec.pop("index")], rec) for rec in future.result()])

@@ -40,7 +40,7 @@ Z95 = 1.959963984540054
 AXES = {"assisted-launch": ("w20", "release_altitude"), "mast-launch": ("w20", "reel_speed"), "landing": ("w20", "reel_speed")}
 """The map's axes (x, y) by scenario."""
 
-_LABELS = {"w20": "W20 [m/s]", "release_altitude": "release altitude h_r [m]", "reel_speed": "nominal reel speed v̄_ro [m/s]"}
+_LABELS = {"w20": "W20 [m/s]", "release_altitude": "release altitude h_r [m]", "reel_speed": r"nominal reel speed $\bar{v}_{ro}$ [m/s]"}
 
 
 def wilson(successes: npt.ArrayLike, n: npt.ArrayLike, z: float = Z95) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
@@ -84,7 +84,7 @@ def boundaries(scenario: str, config: SystemConfig, options: dict[str, Any], w20
     lines[f"minimum parking wind {v_park:.2f} m/s at {h:g} m: W20 = {w_park:.2f} m/s (Fig. 4)"] = (np.full(2, w_park), span)
     if scenario == "mast-launch":
         speeds = np.linspace(max(y.min(), 0.0), y.max(), 30)
-        lines[f"equilibrium at v̄_ro: smallest W20 at {h:g} m (eq. 5-8)"] = (np.array([float(wind.min_w20(h, analysis.min_wind_speed(0.0, v, config)[0], config)) for v in speeds]), speeds)
+        lines[f"equilibrium at $\\bar{{v}}_{{ro}}$: smallest W20 at {h:g} m (eq. 5-8)"] = (np.array([float(wind.min_w20(h, analysis.min_wind_speed(0.0, v, config)[0], config)) for v in speeds]), speeds)
         lines[f"mast threshold W20 = {config.launch.w20_mast_min:g} m/s (section VI)"] = (np.full(2, config.launch.w20_mast_min), span)
     else:
         winds = np.linspace(w20.min(), w20.max(), 40)

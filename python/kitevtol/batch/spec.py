@@ -188,7 +188,8 @@ def _check_field(field: str) -> None:
             raise ConfigError(f"grid.{field}: a configuration section, not a field (e.g. {head}.<field>)", field, "a section", "section.field")
         return
     if head not in _scenario.OPTION_NAMES:
-        allowed = f"a scenario option ({', '.join(_scenario.OPTION_NAMES)}) or section.field of {', '.join(_CONFIG_SECTIONS)}"
+        options = [name for name in _scenario.OPTION_NAMES if name not in _RESERVED]
+        allowed = f"a scenario option ({', '.join(options)}) or section.field of {', '.join(_CONFIG_SECTIONS)}"
         raise ConfigError(f"grid: unknown field {field!r}: {allowed}", field, "unknown", allowed)
 
 

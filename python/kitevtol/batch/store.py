@@ -23,7 +23,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
 from .. import _core
-from ..errors import ConfigError
+from ..errors import ConfigError, IoError
 
 META_KEY = b"kitevtol.sweep"
 """Schema metadata key of the sweep's identity (JSON)."""
@@ -96,16 +96,16 @@ class Store:
         per column: a table of thousands of one-row chunks costs far more memory than its
         rows (reading 3 000 one-row parts raises the resident size by 59 MiB all at once, by
         11 MiB in groups of 50)."""
-        pa, pq = _pyarrow()
+        pa, _ = _pyarrow()
         groups = []
         files = _files(self.out)
         for start in range(0, len(files), READ_GROUP):
-            tables = [self._read_file(pq, path) for path in files[start : start + READ_GROUP]]
+            tables = [self._read_file(path) for path in files[start : start + READ_GROUP]]
             groups.append(pa.concat_tables(tables).combine_chunks())
         return pa.concat_tables(groups).combine_chunks() if groups else None
 
-    def _read_file(self, pq: Any, path: pathlib.Path) -> Any:
-        table = pq.read_table(path)
+    def _read_file(self, path: pathlib.Path) -> Any:
+        table = read_table(path)
         found = json.loads((table.schema.metadata or {}).get(META_KEY, b"null"))
         if found != self.identity:
             raise ConfigError(
@@ -121,29 +121,42 @@ class Store:
             return
         self.parts.mkdir(parents=True, exist_ok=True)
         name = f"part-{time.time_ns():020d}-{os.getpid()}-{next(self._counter):06d}.parquet"
-        self._write(self._table(rows), self.parts / name)
+        write_atomic(self._table(rows), self.parts / name)
 
     def finish(self, table: Any) -> None:
         """Writes ``table`` (every row of the sweep) to ``out`` and removes the parts."""
-        self._write(table.cast(self.schema), self.out)
+        write_atomic(table.cast(self.schema), self.out)
         shutil.rmtree(self.parts, ignore_errors=True)
 
     def _table(self, rows: Sequence[Mapping[str, Any]]) -> Any:
         pa, _ = _pyarrow()
         return pa.Table.from_pylist([{name: row.get(name) for name in self.schema.names} for row in rows], schema=self.schema)
 
-    def _write(self, table: Any, path: pathlib.Path) -> None:
-        _, pq = _pyarrow()
-        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-        try:
-            with open(tmp, "wb") as fh:
-                pq.write_table(table, fh)
-                fh.flush()
-                os.fsync(fh.fileno())
-            os.replace(tmp, path)
-        finally:
-            tmp.unlink(missing_ok=True)
-        _fsync_dir(path.parent)
+
+def write_atomic(table: Any, path: pathlib.Path) -> None:
+    """Writes ``table`` to ``path`` as Parquet under a temporary name, flushed to the disk,
+    then renamed into place: ``path`` is complete or absent, whenever the process dies."""
+    _, pq = _pyarrow()
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        with open(tmp, "wb") as fh:
+            pq.write_table(table, fh)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+    _fsync_dir(path.parent)
+
+
+def read_table(path: pathlib.Path) -> Any:
+    """The Parquet file ``path`` as a pyarrow Table; an ``IoError`` naming it when it is not
+    a readable Parquet file (truncated, or something else)."""
+    pa, pq = _pyarrow()
+    try:
+        return pq.read_table(path)
+    except (pa.ArrowException, OSError) as e:
+        raise IoError(f"{path}: not a readable Parquet file ({e})") from None
 
 
 def _files(out: pathlib.Path) -> list[pathlib.Path]:
@@ -161,14 +174,12 @@ def read(out: str | os.PathLike[str]) -> Any:
     """The rows stored in ``out`` and its parts (a finished sweep, or one interrupted) as a
     pandas DataFrame; ``df.attrs["sweep"]`` is the sweep's identity (scenario, grid
     ``fields``, fixed ``options``, ``config`` as a dict). A missing file is an ``IoError``."""
-    from ..errors import IoError
-
-    pa, pq = _pyarrow()
+    pa, _ = _pyarrow()
     path = pathlib.Path(out)
     files = _files(path)
     if not files:
         raise IoError(f"{path}: no sweep results there (neither the file nor {parts_folder(path).name}/)")
-    tables = [pq.read_table(f) for f in files]
+    tables = [read_table(f) for f in files]
     identities = {(t.schema.metadata or {}).get(META_KEY) for t in tables}
     identity = identities.pop()
     if identities or identity is None:

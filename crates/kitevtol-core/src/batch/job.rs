@@ -2,7 +2,7 @@
 
 use super::seed::run_seed;
 use crate::SystemConfig;
-use crate::scenario::{Metrics, Scenario, ScenarioOptions, Verdict, run_scenario_observed};
+use crate::scenario::{Metrics, Scenario, ScenarioOptions, Series, Verdict, run_scenario_observed};
 use crate::{Error, Result};
 
 /// One run: a scenario on a system with options, and the seed and key its turbulence seed
@@ -19,9 +19,21 @@ pub struct Job {
     pub sweep_seed: u64,
     /// The run's parameters as canonical text (the same text for the same parameters).
     pub key: String,
+    /// Whether the record carries the run's time series ([`Summary::series`]).
+    pub keep_series: bool,
 }
 
-/// What a finished run reports: its verdict and metrics, not its time series.
+/// A run's recorded signals with the names of the points in `series.positions`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KeptSeries {
+    /// The signals (SI units, radians, W frame).
+    pub series: Series,
+    /// Names of the points of `series.positions`, in order.
+    pub point_names: Vec<String>,
+}
+
+/// What a finished run reports: its verdict and metrics, and its time series when the job
+/// keeps them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Summary {
     /// How it ended.
@@ -30,6 +42,8 @@ pub struct Summary {
     pub metrics: Metrics,
     /// Wall time of the run's loop [s] (set-up excluded).
     pub wall_time: f64,
+    /// The time series, with [`Job::keep_series`].
+    pub series: Option<KeptSeries>,
 }
 
 /// How a run ended: with a verdict (success or a physical failure), or with an error (the
@@ -70,6 +84,10 @@ impl Job {
                 verdict: r.verdict,
                 metrics: r.metrics,
                 wall_time: r.wall_time,
+                series: self.keep_series.then_some(KeptSeries {
+                    series: r.series,
+                    point_names: r.point_names,
+                }),
             })),
             Err(e @ Error::Interrupted { .. }) => Err(e),
             Err(e) => Ok(Outcome::Errored(e.to_string())),

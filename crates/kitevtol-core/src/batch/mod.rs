@@ -10,6 +10,6 @@ mod job;
 mod pool;
 mod seed;
 
-pub use job::{Job, Outcome, Record, Summary};
+pub use job::{Job, KeptSeries, Outcome, Record, Summary};
 pub use pool::run_batch;
 pub use seed::run_seed;

@@ -94,6 +94,7 @@ mod tests {
                     options,
                     sweep_seed,
                     key: format!("{{\"w20\": {w20:?}}}"),
+                    keep_series: false,
                 });
             }
         }
@@ -154,6 +155,32 @@ mod tests {
             other => panic!("expected an error, got {other:?}"),
         }
         assert!(matches!(records[1].outcome, Outcome::Finished(_)));
+    }
+
+    /// A job that keeps its series hands back exactly the series of the same scenario run
+    /// alone with the job's turbulence seed, and the same summary as without them.
+    #[test]
+    fn kept_series_are_the_runs_own() {
+        let mut jobs = jobs(1);
+        jobs.truncate(1);
+        let plain = without_wall_time(collect(&jobs, 1, &AtomicBool::new(false)));
+        jobs[0].keep_series = true;
+        let kept = without_wall_time(collect(&jobs, 1, &AtomicBool::new(false)));
+        let (Outcome::Finished(a), Outcome::Finished(b)) = (&plain[0].outcome, &kept[0].outcome)
+        else {
+            panic!("both runs should finish: {plain:?}");
+        };
+        assert!(a.series.is_none());
+        let kept_series = b.series.clone().expect("series kept");
+        assert_eq!((&a.verdict, &a.metrics), (&b.verdict, &b.metrics));
+        let mut options = jobs[0].options.clone();
+        options.seed = Some(jobs[0].turbulence_seed());
+        let alone = crate::scenario::run_scenario(&jobs[0].config, jobs[0].scenario, &options)
+            .unwrap();
+        assert_eq!(kept_series.series, alone.series);
+        assert_eq!(kept_series.point_names, alone.point_names);
+        // Seconds of a mast launch at W20 = 4 m/s (it falls within its 8 s) at 10 Hz.
+        assert!(alone.series.len() > 50, "{} samples", alone.series.len());
     }
 
     #[test]

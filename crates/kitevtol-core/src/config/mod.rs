@@ -91,13 +91,20 @@ impl SystemConfig {
 
 pub(crate) fn path_error<E: std::fmt::Display>(e: serde_path_to_error::Error<E>) -> Error {
     let field = e.path().to_string();
+    // serde_json ends its message with the position in the JSON text the bindings wrote,
+    // which the user never saw: " at line 1 column 13".
+    let inner = e.inner().to_string();
+    let what = match inner.rsplit_once(" at line ") {
+        Some((what, at)) if at.contains(" column ") => what.to_owned(),
+        _ => inner,
+    };
     Error::config(
         if field == "." {
             "config".to_owned()
         } else {
             field
         },
-        e.inner(),
+        what,
         "of the documented type",
     )
 }

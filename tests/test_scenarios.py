@@ -128,6 +128,11 @@ def test_assisted_launch_plans_its_path_in_w(assisted) -> None:
         ("landing", {"seed": -1}, "seed"),
         ("mast-launch", {"segments": 0}, "segments"),
         ("take-off", {}, "scenario"),
+        ("landing", {"speed_profile": {"kind": "constant", "speed": 2.0}}, "speed_profile"),
+        ("assisted-launch", {"speed_profile": {"kind": "constant", "speed": 2.0}, "drone_speed": 2.0}, "speed_profile"),
+        ("assisted-launch", {"speed_profile": {"kind": "constant", "speed": -1.0}}, "speed_profile.speed"),
+        ("assisted-launch", {"speed_profile": {"kind": "ramped_end", "speed": 2.0, "ramp_distance": 5.0, "final_speed": 3.0}}, "speed_profile.final_speed"),
+        ("assisted-launch", {"speed_profile": {"kind": "wavy"}}, "speed_profile.kind"),
     ],
 )
 def test_bad_overrides_are_config_errors_naming_the_field_before_the_run(monkeypatch, scenario, overrides, field) -> None:
@@ -149,6 +154,16 @@ def test_overrides_reach_the_run() -> None:
     assert np.diff(r.t[:-1]) == pytest.approx(0.2, abs=1e-9)
     assert r.tether_length[0] - r.tether_length[-1] > 15.0
     assert sc.parameters("assisted-launch", path_angle=1.2)["path_angle"] == 1.2
+
+
+def test_the_users_speed_profile_flies_the_tow() -> None:
+    # 2 m/s along the 138.6 m from w1 to w5 (docs/scenarios.md, "The release time"): released
+    # after about 69 s plus the lift-off, against 142 s at the default 1 m/s.
+    r = kitevtol.run("assisted-launch", speed_profile={"kind": "constant", "speed": 2.0}, time_limit=100.0)
+    assert r.metrics["release_time"] == pytest.approx(138.6 / 2.0 + 1.2, abs=4.0)
+    # Along the path the velocity reference is the profile's 2 m/s (the return flies at 3).
+    towing = r.t < r.metrics["release_time"]
+    assert np.linalg.norm(r.drone_velocity_reference[towing], axis=1).max() == pytest.approx(2.0, abs=0.05)
 
 
 def test_same_seed_same_bits_other_seed_other_bits() -> None:

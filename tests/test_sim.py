@@ -350,7 +350,7 @@ import sys, time, kitevtol
 print("start", flush=True)
 t0 = time.perf_counter()
 try:
-    kitevtol.simulate("parked", duration=3600.0)
+    kitevtol.simulate("parked", duration=3600.0, segments=30, control_rate=100.0)
 except KeyboardInterrupt:
     print(f"interrupted {time.perf_counter() - t0:.3f}", flush=True)
     sys.exit(0)
@@ -361,9 +361,11 @@ sys.exit(1)
 
 @pytest.mark.slow
 def test_ctrl_c_interrupts_a_long_run_promptly() -> None:
-    # A 3600 s turbulent run takes minutes; SIGINT 2 s after the start (past the set-up of
-    # the wind field and the parked state, about 0.3 s) must end it within 1 s as
-    # KeyboardInterrupt (the run polls signals every 20 ms of wall time).
+    # A 3600 s turbulent run with 30 segments and 100 Hz control takes 17 s on the AMD EPYC
+    # VM of docs/performance.md (the default 6-segment, 20 Hz one can end in under 2 s);
+    # SIGINT 2 s after the start (past the set-up of the wind field and the parked state,
+    # about 0.3 s) must end it within 1 s as KeyboardInterrupt (the run polls signals every
+    # 20 ms of wall time).
     proc = subprocess.Popen([sys.executable, "-c", _LONG_RUN], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     assert proc.stdout is not None and proc.stdout.readline().strip() == "start"
     time.sleep(2.0)

@@ -108,6 +108,13 @@ impl SpeedProfile {
         }
     }
 
+    /// The largest v_d of the profile [m/s].
+    pub fn top_speed(&self) -> f64 {
+        match *self {
+            SpeedProfile::Constant { speed } | SpeedProfile::RampedEnd { speed, .. } => speed,
+        }
+    }
+
     /// v_d [m/s] with `remaining` [m] of path still to fly.
     pub fn speed(&self, remaining: f64) -> f64 {
         match *self {

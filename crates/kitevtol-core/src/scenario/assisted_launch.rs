@@ -79,15 +79,12 @@ pub(super) fn start<W: Wind>(
     // The drone at rest there (the link slack: the velocity controller starts at its weight).
     write3(&mut x0, lay.pos(lay.drone()), &drone);
     let path = LaunchPath::new(r.initial_height, r.path_angle, r.release_altitude)?;
-    let follower = PathFollower::new(
-        path.segments(),
-        options.path_follower,
-        SpeedProfile::RampedEnd {
-            speed: r.drone_speed,
-            ramp_distance: 5.0,
-            final_speed: LANDING_SPEED.min(r.drone_speed),
-        },
-    )?;
+    let tow = options.speed_profile.unwrap_or(SpeedProfile::RampedEnd {
+        speed: r.drone_speed,
+        ramp_distance: 5.0,
+        final_speed: LANDING_SPEED.min(r.drone_speed),
+    });
+    let follower = PathFollower::new(path.segments(), options.path_follower, tow)?;
     let return_follower = PathFollower::new(
         &path.segments()[LaunchPath::RELEASE_SEGMENT + 1..],
         options.path_follower,
@@ -105,7 +102,7 @@ pub(super) fn start<W: Wind>(
     let drum = *plant.winch();
     let length = WinchLengthController::new(
         WinchLengthParams {
-            max_reel_out_speed: r.drone_speed,
+            max_reel_out_speed: tow.top_speed(),
             ..WinchLengthParams::default()
         },
         drum,

@@ -7,7 +7,8 @@ use serde::{Deserialize, Serialize};
 use super::Scenario;
 use crate::config::path_error;
 use crate::control::{
-    DroneVelocityParams, HeadingParams, PathFollowerParams, WinchForceParams, WinchSpeedParams,
+    DroneVelocityParams, HeadingParams, PathFollowerParams, SpeedProfile, WinchForceParams,
+    WinchSpeedParams,
 };
 use crate::error::{Error, Result, check_positive, check_range};
 use crate::integrate::IntegratorOptions;
@@ -38,6 +39,10 @@ pub struct ScenarioOptions {
     pub path_angle: Option<f64>,
     /// Assisted launch: drone speed along the path v_d [m/s] (default 1).
     pub drone_speed: Option<f64>,
+    /// Assisted launch: the drone's speed profile v_d(d) along the launch path, d the path
+    /// length still to fly (eq. 31-38), instead of `drone_speed`; default: `drone_speed`,
+    /// ramped down over the last 5 m to the landing speed.
+    pub speed_profile: Option<SpeedProfile>,
     /// Assisted launch: height of the vertical climb h_i [m] (eq. 25, default 10).
     pub initial_height: Option<f64>,
     /// Assisted launch: tether slack Δ_s of the length set-point [m] (eq. 63; choice: default
@@ -92,6 +97,7 @@ impl Default for ScenarioOptions {
             release_altitude: None,
             path_angle: None,
             drone_speed: None,
+            speed_profile: None,
             initial_height: None,
             tether_slack: None,
             return_speed: None,
@@ -214,6 +220,23 @@ impl ScenarioOptions {
                 only(mast, 10.0).or(only(assisted, 2.0)),
             )?,
         };
+        if let Some(profile) = &self.speed_profile {
+            if !assisted {
+                return Err(Error::config(
+                    "speed_profile",
+                    "set",
+                    format!("unset: {} does not use it", scenario.name()),
+                ));
+            }
+            if self.drone_speed.is_some() {
+                return Err(Error::config(
+                    "speed_profile",
+                    "set with drone_speed",
+                    "one of speed_profile and drone_speed",
+                ));
+            }
+            profile.validate()?;
+        }
         check_range("w20", r.w20, 0.0, 30.0)?;
         check_positive("time_limit", r.time_limit, 7200.0)?;
         if assisted {

@@ -388,6 +388,8 @@ def report(data: dict, markdown: bool) -> str:
     dirty = f" (uncommitted changes in {', '.join(m['dirty'])})" if m["dirty"] else ""
     out = []
     cmd = "python3 benches/scenarios.py" + (" --quick" if data["quick"] else "") + f" --seeds {data['seeds']}"
+    if "rtf_rounds" in data:
+        cmd += f" --rtf-rounds {data['rtf_rounds']} --rtf-interval {data.get('rtf_interval', 0.0):g}"
     out.append(f"Machine: {m['cpu']}, {m['cores']} cores; {m['date']}; commit {m['commit']}{dirty}; "
                f"seeds 0-{data['seeds'] - 1}; RAYON_NUM_THREADS=1; `{cmd}`.")
     errors = [r for r in data["runs"] if "error" in r]

@@ -34,7 +34,9 @@ pub const LU_REUSE: f64 = 1e-6;
 /// commit a53a930, when an LU took 43 k: instructions under callgrind, default assisted
 /// launch / 100 s parked / reel-out (`benches/examples/work_precision.rs`): never
 /// 1 934 M / 466 M / 391 M; age ≥ 1: 1 971 / 473 / 386; ≥ 5: 1 786 / 459 / 383;
-/// ≥ 10: 1 746 / 456 / 381; ≥ 20: 1 804 M on the launch.
+/// ≥ 10: 1 746 / 456 / 381; ≥ 20: 1 804 M on the launch. Again at 930de72 with the
+/// 24.6 k LU, on the launch: ≥ 6: 1 705 M; ≥ 10: 1 642 M; ≥ 14: 1 687 M; ≥ 20: 1 691 M;
+/// ≥ 30: 1 715 M; never: 1 809 M.
 pub const REFRESH_WITH_LU: u32 = 10;
 
 /// The controller's proposal is ignored (h kept, LU reused) when it would change the step by

@@ -64,8 +64,10 @@ def trajectory(result: ScenarioResult, ax: Any = None, snapshots: int = 4) -> An
         ax.plot(r.path.polyline[:, 0], r.path.polyline[:, 2], "k--", lw=1.0, label="planned path")
         w = r.path.waypoints
         ax.plot(w[:, 0], w[:, 2], "k.", ms=6)
-        for i, p in enumerate(w[:5]):
-            ax.annotate(f"w{i + 1}", (p[0], p[2]), textcoords="offset points", xytext=(4, -8), fontsize=7)
+        # w2, w3 and w4 lie within a few metres of each other: their labels go left, left and up, right.
+        offsets = [(6, -3), (-18, -7), (-16, 5), (7, -5), (6, -10)]
+        for i, (p, off) in enumerate(zip(w[:5], offsets, strict=True)):
+            ax.annotate(f"w{i + 1}", (p[0], p[2]), textcoords="offset points", xytext=off, fontsize=7)
     ax.plot(r.kite_position[:, 0], r.kite_position[:, 2], color="C3", label="kite top B")
     if len(r.t) and np.ptp(r.drone_position, axis=0).max() > 1e-3:
         ax.plot(r.drone_position[:, 0], r.drone_position[:, 2], color="C0", label="drone")

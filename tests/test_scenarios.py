@@ -236,6 +236,11 @@ def test_options_from_toml_with_a_scenario_table(tmp_path) -> None:
     with pytest.raises(kitevtol.ConfigError) as e:
         kitevtol.run("landing", options=path)
     assert e.value.field == "toml"
+    # The scenario's name is no option: the message says where it goes.
+    path.write_text('scenario = "landing"\n')
+    with pytest.raises(kitevtol.ConfigError, match="chosen by name") as e:
+        kitevtol.run("landing", path)
+    assert e.value.field == "scenario"
 
 
 def test_progress_reports_simulated_time_and_can_stop_the_run() -> None:

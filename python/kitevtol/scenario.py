@@ -333,7 +333,10 @@ def load_toml(path: str | os.PathLike[str], scenario: str | None = None) -> tupl
         raise ConfigError(f"{path}: invalid TOML: {e}", "toml", str(e), "valid TOML") from None
     table = data.pop("scenario", {})
     if not isinstance(table, dict):
-        raise ConfigError(f"{path}: [scenario] must be a table", "scenario", repr(table), "a table of scenario options")
+        raise ConfigError(
+            f"{path}: scenario = {table!r}: [scenario] is a table of scenario options (w20 = 8.0, …); the scenario itself is chosen by name (kitevtol run NAME, kitevtol.run(name, …))",
+            "scenario", repr(table), "a table of scenario options",
+        )
     config = SystemConfig.default().replace(**data) if data else SystemConfig.default()
     aliases = {name: {name, name.replace("-", "_")} for name in SCENARIOS}
     common = {k: v for k, v in table.items() if not any(k in a for a in aliases.values())}

@@ -145,6 +145,9 @@ def test_kept_series_are_the_series_of_kitevtol_run(one_thread, tmp_path) -> Non
     assert not (one_thread[1].parent / "r.parquet.series").exists()
     with pytest.raises(kitevtol.IoError, match="no series of the run"):
         batch.read_series(out, seed=5, w20=8.0, reel_speed=-3.0)
+    # Started afresh, the sweep drops the old series with its rows.
+    batch.sweep(SCENARIO, {"w20": [4.0]}, 1, out, options=OPTIONS, progress=False, resume=False)
+    assert not (tmp_path / "s.parquet.series").exists()
 
 
 def test_an_unreadable_results_file_is_an_io_error_naming_it(tmp_path) -> None:

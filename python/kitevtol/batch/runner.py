@@ -53,9 +53,9 @@ def sweep(
     processes, an address, a cluster or a Client), ``chunk_size`` runs per task. Finished
     runs are on disk as soon as they are delivered (:mod:`kitevtol.batch.store`); with
     ``resume`` the runs already in ``out`` are not run again (failed and errored ones
-    included), without it ``out`` is started afresh. ``progress``: the progress line on
-    standard error (default: when it is a terminal). Everything is validated before the
-    first run (ConfigError naming the field).
+    included), without it ``out`` (and its series) is started afresh. ``progress``: the
+    progress line on standard error (default: when it is a terminal). Everything is
+    validated before the first run (ConfigError naming the field).
 
     With ``series`` the time series of every run this call computes are kept too, one
     Parquet file per run in ``<out>.series/`` (:mod:`kitevtol.batch.series`; read one back
@@ -65,6 +65,7 @@ def sweep(
     store = Store(out, spec.identity(), {field: column_type(values) for field, values in spec.grid.items()})
     if not resume:
         store.clear()
+        series_store.clear(out)
     stored = store.read()
     done: dict[tuple[str, int], bool] = {}
     if stored is not None:

@@ -18,6 +18,7 @@ import hashlib
 import json
 import os
 import pathlib
+import shutil
 from collections.abc import Mapping
 from typing import Any
 
@@ -35,6 +36,11 @@ def series_folder(out: str | os.PathLike[str]) -> pathlib.Path:
     """The folder of the series files of the results file ``out``."""
     path = pathlib.Path(out)
     return path.with_name(path.name + ".series")
+
+
+def clear(out: str | os.PathLike[str]) -> None:
+    """Deletes the series files of ``out`` (a sweep started afresh)."""
+    shutil.rmtree(series_folder(out), ignore_errors=True)
 
 
 def file_name(key: str, seed: int) -> str:

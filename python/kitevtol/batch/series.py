@@ -26,7 +26,7 @@ import numpy as np
 
 from ..errors import IoError
 from .spec import Run, run_key
-from .store import _pyarrow, write_atomic
+from .store import _pyarrow, read_table, write_atomic
 
 META_KEY = b"kitevtol.run"
 """Schema metadata key of the run's identity (JSON: ``params``, ``seed``, ``turbulence_seed``)."""
@@ -85,11 +85,10 @@ def read_series(out: str | os.PathLike[str], seed: int, **params: Any) -> Any:
     run given by its sweep ``seed`` and its grid values by field, as a pandas DataFrame
     (columns as in this module's description; ``df.attrs["run"]`` the run's grid values,
     seeds). An ``IoError`` names the file when there is none for that run."""
-    _, pq = _pyarrow()
     path = series_folder(out) / file_name(run_key(params), seed)
     if not path.exists():
         raise IoError(f"{path}: no series of the run {run_key(params)} with seed {seed} (kept only with series=True)")
-    table = pq.read_table(path)
+    table = read_table(path)
     frame = table.to_pandas()
     frame.attrs["run"] = json.loads((table.schema.metadata or {}).get(META_KEY, b"null"))
     return frame

@@ -175,8 +175,8 @@ mod tests {
         assert_eq!((&a.verdict, &a.metrics), (&b.verdict, &b.metrics));
         let mut options = jobs[0].options.clone();
         options.seed = Some(jobs[0].turbulence_seed());
-        let alone = crate::scenario::run_scenario(&jobs[0].config, jobs[0].scenario, &options)
-            .unwrap();
+        let alone =
+            crate::scenario::run_scenario(&jobs[0].config, jobs[0].scenario, &options).unwrap();
         assert_eq!(kept_series.series, alone.series);
         assert_eq!(kept_series.point_names, alone.point_names);
         // Seconds of a mast launch at W20 = 4 m/s (it falls within its 8 s) at 10 Hz.

@@ -95,11 +95,10 @@ pub fn attitude(lay: &StateLayout, x: &[f64]) -> Attitude {
 }
 
 impl<W: Wind> Plant<W> {
-    /// The sensed outputs at time `t` for state `x` (allocates one scratch vector).
+    /// The sensed outputs at time `t` for state `x`.
     pub fn outputs(&self, t: f64, x: &[f64]) -> PlantOutputs {
         let lay = self.layout();
-        let mut dx = vec![0.0; lay.dim()];
-        let diag = self.evaluate(t, x, &mut dx);
+        let diag = self.diagnostics(t, x);
         let b = read3(x, lay.pos(lay.top()));
         let Attitude {
             elevation,

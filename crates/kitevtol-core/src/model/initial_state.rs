@@ -384,9 +384,7 @@ fn finish<W: Wind>(
     residual: f64,
     iterations: usize,
 ) -> ParkedState {
-    let lay = p.layout();
-    let mut dx = vec![0.0; lay.dim()];
-    let diag = p.plant.evaluate_with(&p.inputs, 0.0, &x, &mut dx);
+    let diag = p.plant.diagnostics_with(&p.inputs, 0.0, &x);
     ParkedState {
         state: x,
         holding_torque: diag.winch_torque,

@@ -3,6 +3,8 @@
 //!
 //! The right-hand side is a pure function of t, x, the inputs held by the [`Plant`] and the
 //! wind (queried at every body at the current time); it keeps no state and does not allocate.
+//! The internal forces worth reporting ([`Diagnostics`]) come from [`Plant::diagnostics`],
+//! which computes only them, with the same functions.
 
 use super::drone::{drone_drag, limited_thrust};
 use super::ground::{Mast, ground_force};
@@ -59,7 +61,7 @@ impl Default for PlantInputs {
     }
 }
 
-/// Internal forces worth reporting, produced by one evaluation.
+/// Internal forces worth reporting at one state ([`Plant::diagnostics`]).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Diagnostics {
     /// Tension of tether segment 1 at the winch ‖F_s,1‖ [N].
@@ -125,9 +127,9 @@ impl<W: Wind> Plant<W> {
         &self.winch
     }
 
-    /// Writes ẋ into `dx` and returns the internal forces; the heart of [`OdeSystem::rhs`].
+    /// Writes ẋ into `dx`; the heart of [`OdeSystem::rhs`].
     #[inline]
-    pub fn evaluate(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Diagnostics {
+    pub fn evaluate(&self, t: f64, x: &[f64], dx: &mut [f64]) {
         self.evaluate_with(&self.inputs, t, x, dx)
     }
 
@@ -151,14 +153,93 @@ impl<W: Wind> Plant<W> {
 
     /// [`Plant::evaluate`] with other inputs.
     #[inline]
-    pub fn evaluate_with(
+    pub fn evaluate_with(&self, inputs: &PlantInputs, t: f64, x: &[f64], dx: &mut [f64]) {
+        self.evaluate_impl(inputs, t, x, dx, true)
+    }
+
+    /// The internal forces of the right-hand side at (t, x) with the plant's inputs, the
+    /// same numbers as its evaluation uses (tested), without the rest of its work: about a
+    /// third of its cost (four wind queries instead of twelve).
+    pub fn diagnostics(&self, t: f64, x: &[f64]) -> Diagnostics {
+        self.diagnostics_with(&self.inputs, t, x)
+    }
+
+    /// [`Plant::diagnostics`] with other inputs.
+    pub fn diagnostics_with(&self, inputs: &PlantInputs, t: f64, x: &[f64]) -> Diagnostics {
+        let p = &self.params;
+        let lay = p.layout;
+        let mut mass = [0.0; MAX_POINTS];
+        let l_t = p.drum_radius * x[lay.theta()];
+        p.masses(l_t, &mut mass);
+        let seg = p.segment_length(l_t);
+        let (k_t, c_t) = (p.tether_stiffness / seg, p.tether_damping / seg);
+        let zero = Vector3::zeros();
+        let (p0, v0) = (read3(x, lay.pos(0)), read3(x, lay.vel(0)));
+        let winch_tension =
+            spring_tension(&zero, &p0, &zero, &v0, seg, k_t, c_t, p.tether_law(seg)).tension;
+        let k0 = lay.kcu();
+        let kp: [Vector3<f64>; 5] = std::array::from_fn(|i| read3(x, lay.pos(k0 + i)));
+        let kv: [Vector3<f64>; 5] = std::array::from_fn(|i| read3(x, lay.vel(k0 + i)));
+        let (apparent_wind, plates) = self.kite_aero(inputs, t, &kp, &kv);
+        let d = lay.drone();
+        let link_force = if inputs.link_attached {
+            let (pd, vd) = (read3(x, lay.pos(d)), read3(x, lay.vel(d)));
+            link_force(&p.options.link, &kp[2], &pd, &kv[2], &vd).0
+        } else {
+            Vector3::zeros()
+        };
+        let mut mast_force = Vector3::zeros();
+        if let (Some(mast), true) = (&self.mast, inputs.mast_attached) {
+            for i in 0..5 {
+                mast_force += mast.force(i, mass[k0 + i], &kp[i], &kv[i]);
+            }
+        }
+        Diagnostics {
+            winch_tension,
+            winch_torque: self
+                .winch
+                .torque(&inputs.winch, x[lay.omega()], winch_tension),
+            link_force,
+            thrust: limited_thrust(&inputs.thrust, p.max_thrust),
+            mast_force,
+            plates,
+            apparent_wind,
+        }
+    }
+
+    /// The apparent wind at the top particle B and, with aerodynamics on, the plate forces
+    /// for the kite points `kp` (KCU, A, B, C, D) moving at `kv`.
+    #[inline]
+    fn kite_aero(
         &self,
         inputs: &PlantInputs,
         t: f64,
-        x: &[f64],
-        dx: &mut [f64],
-    ) -> Diagnostics {
-        self.evaluate_impl(inputs, t, x, dx, true)
+        kp: &[Vector3<f64>; 5],
+        kv: &[Vector3<f64>; 5],
+    ) -> (Vector3<f64>, Option<PlateForces>) {
+        let p = &self.params;
+        let va_top = self.wind.velocity(&kp[2], t) - kv[2];
+        if !p.options.aerodynamics {
+            return (va_top, None);
+        }
+        let axes = body_axes(&kp[2], &kp[4], &kp[3]);
+        let va3 = [
+            va_top,
+            self.wind.velocity(&kp[3], t) - kv[3],
+            self.wind.velocity(&kp[4], t) - kv[4],
+        ];
+        let plates = plate_forces(
+            &p.polar,
+            p.air_density,
+            p.area,
+            p.side_fraction,
+            [p.alpha_zero, p.alpha_zero_tip],
+            p.max_steering,
+            &axes,
+            &va3,
+            &inputs.kite,
+        );
+        (va_top, Some(plates))
     }
 
     /// The right-hand side; `tension_only` false lets the tether push (used only by the static
@@ -170,13 +251,13 @@ impl<W: Wind> Plant<W> {
         x: &[f64],
         dx: &mut [f64],
         tension_only: bool,
-    ) -> Diagnostics {
+    ) {
         let p = &self.params;
         let lay = p.layout;
         let n = lay.segments;
         let np = lay.points();
         let (vel0, th, om) = (lay.vel(0), lay.theta(), lay.omega());
-        let mut diag = Diagnostics::default();
+        let mut winch_tension = 0.0;
         let mut mass = [0.0; MAX_POINTS];
         let l_t = p.drum_radius * x[th];
         p.masses(l_t, &mut mass);
@@ -215,7 +296,7 @@ impl<W: Wind> Plant<W> {
             let pull = u * tension;
             add3(force, 3 * j, &(half_drag - pull));
             if j == 0 {
-                diag.winch_tension = tension;
+                winch_tension = tension;
             } else {
                 add3(force, 3 * (j - 1), &(half_drag + pull));
             }
@@ -243,30 +324,10 @@ impl<W: Wind> Plant<W> {
             add3(force, 3 * (k0 + b), &(-f));
         }
         // Aerodynamics of the plates (B, C, D) and the KCU drag.
-        let va_top = self.wind.velocity(&kp[2], t) - kv[2];
-        diag.apparent_wind = va_top;
-        if aero {
-            let axes = body_axes(&kp[2], &kp[4], &kp[3]);
-            let va3 = [
-                va_top,
-                self.wind.velocity(&kp[3], t) - kv[3],
-                self.wind.velocity(&kp[4], t) - kv[4],
-            ];
-            let plates = plate_forces(
-                &p.polar,
-                p.air_density,
-                p.area,
-                p.side_fraction,
-                [p.alpha_zero, p.alpha_zero_tip],
-                p.max_steering,
-                &axes,
-                &va3,
-                &inputs.kite,
-            );
+        if let (_, Some(plates)) = self.kite_aero(inputs, t, &kp, &kv) {
             for (i, f) in plates.forces.iter().enumerate() {
                 add3(force, 3 * (k0 + 2 + i), f);
             }
-            diag.plates = Some(plates);
             let va_kcu = self.wind.velocity(&kp[0], t) - kv[0];
             add3(
                 force,
@@ -277,8 +338,7 @@ impl<W: Wind> Plant<W> {
         // Drone: thrust, disturbance, drag; link to the top particle B.
         let d = lay.drone();
         let (pd, vd) = (read3(x, lay.pos(d)), read3(x, lay.vel(d)));
-        diag.thrust = limited_thrust(&inputs.thrust, p.max_thrust);
-        let mut fd = diag.thrust + inputs.disturbance;
+        let mut fd = limited_thrust(&inputs.thrust, p.max_thrust) + inputs.disturbance;
         if aero {
             fd += drone_drag(
                 p.air_density,
@@ -288,7 +348,6 @@ impl<W: Wind> Plant<W> {
         }
         if inputs.link_attached {
             let (fl, _) = link_force(&p.options.link, &kp[2], &pd, &kv[2], &vd);
-            diag.link_force = fl;
             add3(force, 3 * (k0 + 2), &fl);
             fd -= fl;
         }
@@ -304,7 +363,6 @@ impl<W: Wind> Plant<W> {
         if let (Some(mast), true) = (&self.mast, inputs.mast_attached) {
             for i in 0..5 {
                 let f = mast.force(i, mass[k0 + i], &kp[i], &kv[i]);
-                diag.mast_force += f;
                 add3(force, 3 * (k0 + i), &f);
             }
         }
@@ -314,12 +372,9 @@ impl<W: Wind> Plant<W> {
         }
         // Winch (eq. 22-23).
         let omega = x[om];
-        diag.winch_torque = self.winch.torque(&inputs.winch, omega, diag.winch_tension);
+        let torque = self.winch.torque(&inputs.winch, omega, winch_tension);
         dx[th] = omega;
-        dx[om] = self
-            .winch
-            .acceleration_with(diag.winch_torque, omega, diag.winch_tension);
-        diag
+        dx[om] = self.winch.acceleration_with(torque, omega, winch_tension);
     }
 }
 
@@ -353,6 +408,7 @@ mod tests {
     use crate::config::SystemConfig;
     use crate::model::params::PlantOptions;
     use crate::model::parked_state;
+    use crate::model::winch::WinchInput;
     use crate::wind::UniformWind;
     use std::alloc::{GlobalAlloc, Layout, System};
     use std::cell::Cell;
@@ -377,6 +433,112 @@ mod tests {
     }
     #[global_allocator]
     static COUNTING: Counting = Counting;
+
+    /// Mass times the acceleration of point i in `dx` = f(t, x) [N].
+    fn force_on(plant: &Plant<UniformWind>, x: &[f64], dx: &[f64], i: usize) -> Vector3<f64> {
+        let mut mass = [0.0; MAX_POINTS];
+        plant.params.masses(plant.tether_length(x), &mut mass);
+        read3(dx, plant.layout().vel(i)) * mass[i]
+    }
+
+    /// The reported forces are the ones the right-hand side applies: switching the link, the
+    /// mast or the aerodynamics off changes m a of the points they act on by exactly the
+    /// reported force (1e-9 relative: the other forces are summed in another order), and the
+    /// drum's acceleration follows from the reported torque and tension bit for bit.
+    #[test]
+    fn diagnostics_are_the_forces_of_the_right_hand_side() {
+        let cfg = SystemConfig::default();
+        let wind = UniformWind(Vector3::new(9.0, 0.0, 1.0));
+        let on = PlantParams::new(&cfg, 6, PlantOptions::default()).unwrap();
+        let mut plant = Plant::new(on.clone(), wind);
+        let mut x = parked_state(&plant, 60.0).unwrap().state;
+        let lay = plant.layout();
+        for (k, v) in x
+            .iter_mut()
+            .enumerate()
+            .skip(lay.vel(0))
+            .take(3 * lay.points())
+        {
+            *v += 0.3 * ((k * 7 % 11) as f64 - 5.0) / 5.0;
+        }
+        plant.mast = Some(Mast::new(std::array::from_fn(|i| {
+            lay.position(&x, lay.kcu() + i) + Vector3::new(0.01, -0.02, 0.03)
+        })));
+        plant.inputs = PlantInputs {
+            winch: WinchInput::DriveSpeed(0.7),
+            kite: KiteControls {
+                steering: 0.4,
+                depower: 0.05,
+            },
+            thrust: Vector3::new(20.0, -5.0, 400.0),
+            disturbance: Vector3::zeros(),
+            link_attached: true,
+            mast_attached: true,
+        };
+        let n = plant.dim();
+        let (mut all, mut less) = (vec![0.0; n], vec![0.0; n]);
+        plant.evaluate(0.0, &x, &mut all);
+        let diag = plant.diagnostics(0.0, &x);
+        let close = |a: Vector3<f64>, b: Vector3<f64>| {
+            assert!((a - b).norm() <= 1e-9 * b.norm().max(1.0), "{a} vs {b}");
+        };
+        let (k0, d) = (lay.kcu(), lay.drone());
+        let mut inputs = plant.inputs;
+        inputs.link_attached = false;
+        plant.evaluate_with(&inputs, 0.0, &x, &mut less);
+        close(
+            force_on(&plant, &x, &all, k0 + 2) - force_on(&plant, &x, &less, k0 + 2),
+            diag.link_force,
+        );
+        close(
+            force_on(&plant, &x, &less, d) - force_on(&plant, &x, &all, d),
+            diag.link_force,
+        );
+        assert!(
+            diag.link_force.norm() > 1.0,
+            "the link pulls: {}",
+            diag.link_force
+        );
+        let mut inputs = plant.inputs;
+        inputs.mast_attached = false;
+        plant.evaluate_with(&inputs, 0.0, &x, &mut less);
+        let mast: Vector3<f64> = (k0..k0 + 5)
+            .map(|i| force_on(&plant, &x, &all, i) - force_on(&plant, &x, &less, i))
+            .sum();
+        close(mast, diag.mast_force);
+        assert!(
+            diag.mast_force.norm() > 1.0,
+            "the mast holds: {}",
+            diag.mast_force
+        );
+        let mut off = on.clone();
+        off.options.aerodynamics = false;
+        let mut bare = Plant::new(off, wind);
+        (bare.mast, bare.inputs) = (plant.mast.clone(), plant.inputs);
+        bare.evaluate(0.0, &x, &mut less);
+        let plates = diag.plates.expect("aerodynamics on");
+        for (j, f) in plates.forces.iter().enumerate() {
+            let i = k0 + 2 + j;
+            close(
+                force_on(&plant, &x, &all, i) - force_on(&plant, &x, &less, i),
+                *f,
+            );
+        }
+        assert!(bare.diagnostics(0.0, &x).plates.is_none());
+        let omega = x[lay.omega()];
+        let acc = plant
+            .winch()
+            .acceleration_with(diag.winch_torque, omega, diag.winch_tension);
+        assert_eq!(acc, all[lay.omega()]);
+        assert!(diag.winch_tension > 10.0, "{}", diag.winch_tension);
+        // 400 N asked of a drone that gives at most 229 N: the limited thrust, in the asked direction.
+        let asked = plant.inputs.thrust;
+        close(
+            diag.thrust,
+            asked * (plant.params.max_thrust / asked.norm()),
+        );
+        assert_eq!(diag.apparent_wind, wind.0 - read3(&x, lay.vel(k0 + 2)));
+    }
 
     #[test]
     fn rhs_does_not_allocate() {

@@ -53,7 +53,7 @@
 use super::dryden::{DrydenParams, DrydenState, DrydenStep};
 use super::ratio_table::RatioTable;
 use super::shear::{Shear, ln_height};
-use super::{Wind, index_below};
+use super::{Wind, cell, clamp_ordered};
 use crate::config::WindConfig;
 use crate::error::{Error, Result, check_positive};
 use nalgebra::Vector3;
@@ -198,12 +198,12 @@ impl WindField {
 
     /// The unit-variance gust (u, v, w) at along-wind position `x` [m], height `z` [m] and
     /// time `t` [s] (given as `ln_z` = ln z), before scaling by σ(z).
-    #[inline]
+    #[inline(always)]
     fn normalised_gust(&self, x: f64, ln_z: f64, t: f64) -> [f64; 3] {
-        let q = (ln_z.clamp(self.ln_level_min, self.ln_level_max) - self.ln_level_min)
+        let q = (clamp_ordered(ln_z, self.ln_level_min, self.ln_level_max) - self.ln_level_min)
             * self.inv_ln_ratio;
-        let k = index_below(q.max(0.0)).min(self.levels.len() - 2);
-        let wb = (q - k as f64).clamp(0.0, 1.0);
+        let (k, frac) = cell(q, self.levels.len() - 2);
+        let wb = clamp_ordered(frac, 0.0, 1.0);
         let wa = 1.0 - wb;
         let norm = 1.0 / (wa * wa + wb * wb).sqrt();
         let a = self.sample(&self.levels[k], x, t);
@@ -212,13 +212,19 @@ impl WindField {
     }
 
     /// Linear interpolation of one level at s = t − x/V_k, held at the ends of the record.
-    #[inline]
+    #[inline(always)]
     fn sample(&self, level: &Level, x: f64, t: f64) -> [f64; 3] {
-        let r = ((t - x * level.inv_speed - level.s_start) * level.inv_dt).clamp(0.0, level.r_max);
-        let i = index_below(r).min(level.len - 2);
-        let f = r - i as f64;
-        let p = &self.samples[level.offset + i..level.offset + i + 2];
-        std::array::from_fn(|c| p[0][c] + f * (p[1][c] - p[0][c]))
+        let r = clamp_ordered(
+            (t - x * level.inv_speed - level.s_start) * level.inv_dt,
+            0.0,
+            level.r_max,
+        );
+        let (i, f) = cell(r, level.len - 2);
+        let (p0, p1) = (
+            self.samples[level.offset + i],
+            self.samples[level.offset + i + 1],
+        );
+        std::array::from_fn(|c| p0[c] + f * (p1[c] - p0[c]))
     }
 }
 

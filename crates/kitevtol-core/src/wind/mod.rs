@@ -35,11 +35,27 @@ impl Wind for UniformWind {
     }
 }
 
-/// ⌊r⌋ as an index for a table coordinate r ≥ 0 below 2⁶³ (clamped by the caller; NaN gives
-/// 0). Through i64, for which x86-64 has a conversion instruction (Rust's saturation adds a
-/// few compares around it): the f64 → usize cast made the gust-record look-up line the
-/// largest of the wind query (15 instructions per look-up by callgrind; 8 through i64).
+/// The cell of a table coordinate r ≥ 0 below 2⁶³ (clamped by the caller) among the cells
+/// 0..=`last`: k = min(⌊r⌋, last) and the fraction r − k (NaN gives cell 0). Through i64
+/// both ways, for which x86-64 has conversion instructions: f64 → usize and usize → f64
+/// take a few compares and a two-lane subtraction more (by callgrind, the f64 → usize cast
+/// made the gust-record look-up line the largest of the wind query).
 #[inline]
-fn index_below(r: f64) -> usize {
-    r as i64 as usize
+fn cell(r: f64, last: usize) -> (usize, f64) {
+    let k = (r as i64 as usize).min(last);
+    (k, r - k as i64 as f64)
+}
+
+/// `x.clamp(lo, hi)` for bounds the caller built in order (lo ≤ hi): the same value for
+/// every `x`, NaN included, without `f64::clamp`'s assertion of lo ≤ hi, which the wind
+/// query would otherwise check five times.
+#[inline]
+fn clamp_ordered(x: f64, lo: f64, hi: f64) -> f64 {
+    if x < lo {
+        lo
+    } else if x > hi {
+        hi
+    } else {
+        x
+    }
 }

@@ -53,9 +53,8 @@ impl RatioTable {
     /// σ_u/σ_w at ln h = `ln_h` (−∞ for h ≤ 0 gives the 10 ft value).
     #[inline]
     pub fn ratio_ln(&self, ln_h: f64) -> f64 {
-        let r = (ln_h.clamp(self.u_min, self.u_max) - self.u_min) * self.inv_du;
-        let k = super::index_below(r).min(POINTS - 2);
-        let s = r - k as f64;
+        let r = (super::clamp_ordered(ln_h, self.u_min, self.u_max) - self.u_min) * self.inv_du;
+        let (k, s) = super::cell(r, POINTS - 2);
         let ([f0, d0], [f1, d1]) = (self.nodes[k], self.nodes[k + 1]);
         let (s2, s3) = (s * s, s * s * s);
         f0 * (2.0 * s3 - 3.0 * s2 + 1.0)

@@ -74,7 +74,7 @@ impl Shear {
         if self.uniform {
             return 1.0;
         }
-        let clamped = ln_h.clamp(self.ln_min, self.ln_max);
+        let clamped = super::clamp_ordered(ln_h, self.ln_min, self.ln_max);
         let f = (clamped - self.ln_z0) * self.inv_ln_ref;
         if self.taper && h < SHEAR_MIN_HEIGHT {
             f * h.max(0.0) / SHEAR_MIN_HEIGHT

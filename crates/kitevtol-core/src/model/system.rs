@@ -514,7 +514,7 @@ mod tests {
         let mut off = on.clone();
         off.options.aerodynamics = false;
         let mut bare = Plant::new(off, wind);
-        (bare.mast, bare.inputs) = (plant.mast.clone(), plant.inputs);
+        (bare.mast, bare.inputs) = (plant.mast, plant.inputs);
         bare.evaluate(0.0, &x, &mut less);
         let plates = diag.plates.expect("aerodynamics on");
         for (j, f) in plates.forces.iter().enumerate() {

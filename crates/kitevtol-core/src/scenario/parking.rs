@@ -11,35 +11,49 @@ pub const PARKING_WINDOW: f64 = 20.0;
 /// Largest elevation range over the window [rad] (choice: 25°).
 pub const PARKING_TOLERANCE: f64 = 25.0 * std::f64::consts::PI / 180.0;
 
-/// Tracks the elevation over a sliding window.
+/// Tracks the elevation over a sliding window, with its smallest and largest values kept by
+/// monotonic queues (the window holds 400 samples at 20 Hz; a scan of it at every sample was
+/// 0.6 % of a default assisted launch's instructions).
 #[derive(Debug, Clone, Default)]
 pub struct ParkingMonitor {
-    samples: VecDeque<(f64, f64)>,
+    /// Times of the samples in the window [s].
+    times: VecDeque<f64>,
+    /// The samples that are the smallest of all later ones, elevation increasing.
+    lows: VecDeque<(f64, f64)>,
+    /// The samples that are the largest of all later ones, elevation decreasing.
+    highs: VecDeque<(f64, f64)>,
 }
 
 impl ParkingMonitor {
     /// Takes the elevation `beta` [rad] at `t` [s]; returns whether the kite has been parked
     /// over the whole window.
     pub fn parked(&mut self, t: f64, beta: f64) -> bool {
-        self.samples.push_back((t, beta));
-        while let Some(&(t0, _)) = self.samples.front() {
-            if t - t0 > PARKING_WINDOW {
-                self.samples.pop_front();
-            } else {
-                break;
+        self.times.push_back(t);
+        while self.lows.back().is_some_and(|&(_, b)| b >= beta) {
+            self.lows.pop_back();
+        }
+        self.lows.push_back((t, beta));
+        while self.highs.back().is_some_and(|&(_, b)| b <= beta) {
+            self.highs.pop_back();
+        }
+        self.highs.push_back((t, beta));
+        while self
+            .times
+            .front()
+            .is_some_and(|&t0| t - t0 > PARKING_WINDOW)
+        {
+            self.times.pop_front();
+        }
+        let start = self.times.front().copied().unwrap_or(t);
+        for queue in [&mut self.lows, &mut self.highs] {
+            while queue.front().is_some_and(|&(t0, _)| t0 < start) {
+                queue.pop_front();
             }
         }
-        let span =
-            self.samples.back().map_or(0.0, |b| b.0) - self.samples.front().map_or(0.0, |f| f.0);
-        if span < PARKING_WINDOW - 1e-9 {
+        if t - start < PARKING_WINDOW - 1e-9 {
             return false;
         }
-        let (lo, hi) = self
-            .samples
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &(_, b)| {
-                (lo.min(b), hi.max(b))
-            });
+        let (lo, hi) = (self.lows[0].1, self.highs[0].1);
         hi - lo <= PARKING_TOLERANCE
     }
 }
@@ -67,5 +81,37 @@ mod tests {
             assert!(!m.parked(t, 1.2), "{t}");
         }
         assert!(m.parked(2.0 * w + 0.2, 1.2));
+    }
+
+    /// The monotonic queues give the range of a scan of the window, sample by sample, on an
+    /// elevation swinging by a growing amplitude (parked at first, then not), with repeated
+    /// values.
+    #[test]
+    fn range_is_that_of_a_scan_of_the_window() {
+        let mut m = ParkingMonitor::default();
+        let mut window: VecDeque<(f64, f64)> = VecDeque::new();
+        let mut verdicts = [0; 2];
+        for k in 0..4000 {
+            let t = k as f64 * 0.05;
+            let swing = 0.05 + 0.3 * k as f64 / 4000.0;
+            let beta = 1.0 + swing * (0.013 * k as f64).sin() + 0.01 * (k * 37 % 3) as f64;
+            window.push_back((t, beta));
+            while window
+                .front()
+                .is_some_and(|&(t0, _)| t - t0 > PARKING_WINDOW)
+            {
+                window.pop_front();
+            }
+            let full = t - window[0].0 >= PARKING_WINDOW - 1e-9;
+            let lo = window.iter().map(|s| s.1).fold(f64::INFINITY, f64::min);
+            let hi = window.iter().map(|s| s.1).fold(f64::NEG_INFINITY, f64::max);
+            let parked = m.parked(t, beta);
+            assert_eq!(parked, full && hi - lo <= PARKING_TOLERANCE, "{t}");
+            if full {
+                assert_eq!((m.lows[0].1, m.highs[0].1), (lo, hi), "{t}");
+                verdicts[parked as usize] += 1;
+            }
+        }
+        assert!(verdicts[0] > 100 && verdicts[1] > 100, "{verdicts:?}");
     }
 }

@@ -174,7 +174,7 @@ impl<W: Wind> Plant<W> {
     }
 
     /// Tension of tether segment 1 at the winch ‖F_s,1‖ [N] (the same number as
-    /// [`PlantOutputs::tether_force`], without a right-hand side evaluation).
+    /// [`PlantOutputs::tether_force`] and the drum's load in the right-hand side).
     pub fn winch_tension(&self, x: &[f64]) -> f64 {
         let p = &self.params;
         let lay = p.layout;

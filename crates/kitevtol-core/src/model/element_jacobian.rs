@@ -251,10 +251,7 @@ impl<W: Wind> Plant<W> {
         }
         // Drum rows: θ̇_w = ω_w; ω̇_w depends on ω_w and on the first segment's tension.
         let omega = x[om];
-        let (p0, v0) = (read3(x, lay.pos(0)), read3(x, lay.vel(0)));
-        let zero = Vector3::zeros();
-        let tension =
-            spring_tension(&zero, &p0, &zero, &v0, seg, k_t, c_t, p.tether_law(seg)).tension;
+        let tension = self.winch_tension(x);
         let acc = |omega: f64, tension: f64| {
             self.winch()
                 .acceleration(&self.inputs.winch, omega, tension)

@@ -168,15 +168,7 @@ impl<W: Wind> Plant<W> {
     pub fn diagnostics_with(&self, inputs: &PlantInputs, t: f64, x: &[f64]) -> Diagnostics {
         let p = &self.params;
         let lay = p.layout;
-        let mut mass = [0.0; MAX_POINTS];
-        let l_t = p.drum_radius * x[lay.theta()];
-        p.masses(l_t, &mut mass);
-        let seg = p.segment_length(l_t);
-        let (k_t, c_t) = (p.tether_stiffness / seg, p.tether_damping / seg);
-        let zero = Vector3::zeros();
-        let (p0, v0) = (read3(x, lay.pos(0)), read3(x, lay.vel(0)));
-        let winch_tension =
-            spring_tension(&zero, &p0, &zero, &v0, seg, k_t, c_t, p.tether_law(seg)).tension;
+        let winch_tension = self.winch_tension(x);
         let k0 = lay.kcu();
         let kp: [Vector3<f64>; 5] = std::array::from_fn(|i| read3(x, lay.pos(k0 + i)));
         let kv: [Vector3<f64>; 5] = std::array::from_fn(|i| read3(x, lay.vel(k0 + i)));
@@ -190,6 +182,8 @@ impl<W: Wind> Plant<W> {
         };
         let mut mast_force = Vector3::zeros();
         if let (Some(mast), true) = (&self.mast, inputs.mast_attached) {
+            let mut mass = [0.0; MAX_POINTS];
+            p.masses(self.tether_length(x), &mut mass);
             for i in 0..5 {
                 mast_force += mast.force(i, mass[k0 + i], &kp[i], &kv[i]);
             }
@@ -531,7 +525,8 @@ mod tests {
             .acceleration_with(diag.winch_torque, omega, diag.winch_tension);
         assert_eq!(acc, all[lay.omega()]);
         assert!(diag.winch_tension > 10.0, "{}", diag.winch_tension);
-        // 400 N asked of a drone that gives at most 229 N: the limited thrust, in the asked direction.
+        // 400 N asked of a drone that gives at most 229 N: the limited thrust, in the asked
+        // direction.
         let asked = plant.inputs.thrust;
         close(
             diag.thrust,

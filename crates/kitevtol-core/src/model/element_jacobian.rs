@@ -26,6 +26,7 @@
 
 use super::drone::drone_drag;
 use super::ground::ground_force;
+use super::jacobian::Coloring;
 use super::kite::plate_force;
 use super::link::link_force;
 use super::state::{MAX_POINTS, StateLayout, read3};
@@ -95,11 +96,19 @@ struct Rows<'a> {
     n: usize,
     lay: StateLayout,
     inv_mass: [f64; MAX_POINTS],
+    /// The interaction graph: the blocks outside it are never written.
+    graph: &'a Coloring,
 }
 
 impl Rows<'_> {
     /// Adds ∂F_i/∂y = `m` (y the 3 states from column `col`) to the rows of point i.
     fn add(&mut self, i: usize, col: usize, m: &Matrix3<f64>) {
+        debug_assert!(
+            self.graph
+                .neighbours(i)
+                .contains(&((col % self.lay.vel(0)) / 3)),
+            "column {col} is outside the neighbourhood of point {i}"
+        );
         let (n, row, s) = (self.n, self.lay.vel(i), self.inv_mass[i]);
         for r in 0..3 {
             let line = &mut self.jac[(row + r) * n + col..(row + r) * n + col + 3];
@@ -143,7 +152,17 @@ impl<W: Wind> Plant<W> {
         let lay = p.layout;
         let (n, np) = (lay.dim(), lay.points());
         let (th, om) = (lay.theta(), lay.omega());
-        jac.fill(0.0);
+        // Only the neighbours' blocks of the velocity rows can be nonzero; every other entry
+        // keeps the zero `jac` came with (see [`OdeSystem::jacobian`]) or is assigned below.
+        for i in 0..np {
+            for &k in self.coloring.neighbours(i) {
+                for r in 0..3 {
+                    let row = &mut jac[(lay.vel(i) + r) * n..][..n];
+                    row[lay.pos(k)..lay.pos(k) + 3].fill(0.0);
+                    row[lay.vel(k)..lay.vel(k) + 3].fill(0.0);
+                }
+            }
+        }
         for i in 0..3 * np {
             jac[i * n + lay.vel(0) + i] = 1.0;
         }
@@ -155,6 +174,7 @@ impl<W: Wind> Plant<W> {
             n,
             lay,
             inv_mass: mass.map(|m| if m > 0.0 { 1.0 / m } else { 0.0 }),
+            graph: &self.coloring,
         };
         let seg = p.segment_length(l_t);
         let (k_t, c_t) = (p.tether_stiffness / seg, p.tether_damping / seg);
@@ -482,6 +502,47 @@ mod tests {
             let p1: Vec<f64> = z[lay.pos(1)..lay.pos(1) + 3].to_vec();
             z[lay.pos(2)..lay.pos(2) + 3].copy_from_slice(&p1);
             check(worst(&p, 0.0, &z, 1e-2, 0.0), "zero-length segments");
+        }
+    }
+
+    /// The Jacobian leaves the entries outside the interaction graph as it finds them, so a
+    /// buffer that held the Jacobian of another state with other elements active (the link
+    /// pulling, the kite on the mast, the drone in the ground, steering) must come out bit for
+    /// bit as a zeroed one, in both orders.
+    #[test]
+    fn reused_buffer_gives_the_fresh_jacobian() {
+        let cfg = SystemConfig::default();
+        let params = PlantParams::new(&cfg, 6, PlantOptions::default()).unwrap();
+        let parked = Plant::new(params, UniformWind(Vector3::new(10.0, 0.0, 0.0)));
+        let lay = parked.layout();
+        let x0 = parked_state(&parked, 100.0).unwrap().state;
+        let mut busy = parked.clone();
+        busy.inputs.link_attached = true;
+        busy.inputs.thrust = Vector3::new(0.0, 0.0, 500.0);
+        busy.inputs.kite.steering = 0.3;
+        busy.mast = Some(Mast::new(std::array::from_fn(|i| {
+            lay.position(&x0, lay.kcu() + i)
+        })));
+        busy.inputs.mast_attached = true;
+        let mut x1 = disturbed(&x0);
+        x1[lay.pos(lay.drone()) + 2] = -0.05;
+        let n = parked.dim();
+        let jacobian = |p: &Plant<UniformWind>, x: &[f64], jac: &mut [f64]| {
+            let mut fx = vec![0.0; n];
+            p.rhs(0.0, x, &mut fx);
+            p.element_jacobian(0.0, x, &fx, jac, &mut vec![0.0; 2 * n]);
+        };
+        let cases = [(&parked, &x0, &busy, &x1), (&busy, &x1, &parked, &x0)];
+        for (first, x_first, second, x_second) in cases {
+            let mut fresh = vec![0.0; n * n];
+            jacobian(second, x_second, &mut fresh);
+            let mut reused = vec![0.0; n * n];
+            jacobian(first, x_first, &mut reused);
+            assert_ne!(reused, fresh);
+            jacobian(second, x_second, &mut reused);
+            for (k, (a, b)) in reused.iter().zip(&fresh).enumerate() {
+                assert_eq!(a.to_bits(), b.to_bits(), "entry ({}, {})", k / n, k % n);
+            }
         }
     }
 }

@@ -76,6 +76,13 @@ impl Coloring {
         Self { neighbours, groups }
     }
 
+    /// The closed neighbourhood N[i] of point `i` (itself first): the points whose positions
+    /// and velocities the velocity rows of i can depend on, whatever the plant's inputs.
+    pub fn neighbours(&self, i: usize) -> &[usize] {
+        let (list, len) = &self.neighbours[i];
+        &list[..*len]
+    }
+
     /// Number of colours.
     pub fn colors(&self) -> usize {
         self.groups.len()
@@ -124,8 +131,7 @@ impl Coloring {
                     xp[j] = x[j];
                     let dj = d[slot];
                     let mut set = |r: usize| jac[r * n + j] = (fp[r] - fx[r]) / dj;
-                    let (list, len) = &self.neighbours[i];
-                    for &p in &list[..*len] {
+                    for &p in self.neighbours(i) {
                         (0..3).for_each(|c| set(lay.vel(p) + c));
                     }
                     if comp >= 3 {

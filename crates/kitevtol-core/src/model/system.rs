@@ -92,7 +92,8 @@ pub struct Plant<W: Wind> {
     /// The mast, if the kite starts on one.
     pub mast: Option<Mast>,
     winch: WinchModel,
-    coloring: Coloring,
+    /// The points' interaction graph (the Jacobians' structure).
+    pub(super) coloring: Coloring,
 }
 
 impl<W: Wind> Plant<W> {

@@ -179,6 +179,8 @@ impl Integrator {
     /// Integrates to `t_target` (lands on it exactly) or to the first terminal event, whichever
     /// comes first. Non-terminal events are appended to `events.log`. The dense output of the
     /// steps is computed only where events need it (see [`interpolate`](Self::interpolate)).
+    /// `sys` is the system of the last [`reset`](Self::reset) (its Jacobian is kept between
+    /// calls).
     pub fn advance_to<S: OdeSystem + ?Sized>(
         &mut self,
         sys: &S,

@@ -41,8 +41,9 @@ pub trait OdeSystem {
     /// `rhs` calls made. The default is forward differences (n calls); override it with an
     /// analytic Jacobian when you have one (the stiff integrator only needs an approximation).
     /// On entry `jac` holds zeros or what the previous call wrote (the integrator keeps its
-    /// buffer), so an implementation may leave the entries that are zero at every state as
-    /// they are.
+    /// buffer and zeroes it at a reset: give an integrator another system only after
+    /// [`Integrator::reset`]), so an implementation may leave the entries that are zero at
+    /// every state as they are.
     fn jacobian(&self, t: f64, x: &[f64], fx: &[f64], jac: &mut [f64], scratch: &mut [f64]) -> u64 {
         forward_difference_jacobian(self, t, x, fx, jac, scratch)
     }

@@ -136,11 +136,13 @@ impl RosenbrockW {
         self.c.ctrl.reset();
     }
 
-    /// Also forgets the Jacobian and the dense output (the state jumped or the model switched).
+    /// Also forgets the Jacobian and the dense output (the state jumped or the model switched);
+    /// the Jacobian's buffer is zeroed, as [`OdeSystem::jacobian`] may expect.
     pub fn forget_jacobian(&mut self) {
         self.invalidate();
         self.dense_ready = false;
         self.jac_age = None;
+        self.jac.fill(0.0);
         self.invalidate_lu();
     }
 

@@ -139,7 +139,8 @@ impl Rows<'_> {
 impl<W: Wind> Plant<W> {
     /// Writes the element Jacobian at (t, x), given fx = f(t, x), into `jac` (row-major);
     /// `scratch` holds 2n numbers. Returns the number of right-hand-side calls (1, for the
-    /// θ_w column).
+    /// θ_w column). Entries outside the points' interaction graph are left as they are: pass
+    /// zeros there (a zeroed buffer or one this function wrote, see [`OdeSystem::jacobian`]).
     pub fn element_jacobian(
         &self,
         t: f64,
